@@ -1,0 +1,175 @@
+"""A procedural obstacle course: rectangular blocks across the cheetah's path.
+
+The block geoms are a fixed pool built once into the MJCF at their largest
+size. Each episode draws a layout from `composer.variation` distributions and
+moves and resizes the pool through `physics.bind`, so a reset never recompiles
+the model (a recompile costs 50-90 ms here; moving the pool well under 1 ms).
+Unused blocks are parked far behind the start, invisible and collision-free.
+"""
+
+import dataclasses
+
+from dm_control.composer import variation
+from dm_control.composer.variation import distributions
+import numpy as np
+
+from hier_composer.arenas.floor import Floor
+
+_PARK_X = -1000.0  # where unused blocks wait, far behind the start
+_BLOCK_RGBA = (0.55, 0.35, 0.25, 1.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class Layout:
+  """One episode's blocks, sorted by x. Arrays of shape (num_blocks,)."""
+  front: np.ndarray    # x of the face the cheetah meets first
+  length: np.ndarray   # extent along x
+  height: np.ndarray
+  back: np.ndarray = dataclasses.field(init=False)
+
+  def __post_init__(self):
+    object.__setattr__(self, 'back', self.front + self.length)
+
+  @property
+  def num_blocks(self):
+    return len(self.front)
+
+
+def _per_block(value, num_blocks, random_state):
+  """Evaluates a number or a `Variation` once per block."""
+  values = variation.evaluate(
+      value, initial_value=np.zeros(num_blocks), random_state=random_state)
+  return np.broadcast_to(np.asarray(values, dtype=float), (num_blocks,)).copy()
+
+
+class BlockCourse(Floor):
+  """A floor with up to `max_blocks` blocks; a new layout each episode.
+
+  Every parameter below is a number or a `composer.variation.Variation`
+  (e.g. `distributions.Uniform(0.2, 0.3)`); per-block parameters are drawn
+  once per block.
+
+  Args:
+    num_blocks: how many blocks the course has (at most `max_blocks`).
+    first_block: x of the first block's front face (the cheetah starts at 0).
+    spacing: free ground between one block's back face and the next block's
+      front face.
+    height, length: block size; the width spans the floor.
+    shift: an extra x offset per block, drawn after the layout. With
+      `layout_seed` set, blocks keep their sizes and order and only move:
+      the report's "moved obstacles" setting.
+    layout_seed: if set, the base layout is drawn from this seed every
+      episode, whatever the environment's seed (a fixed training course);
+      if `None`, from the environment's random state (a new course each
+      episode).
+    min_spacing: the free ground kept between blocks after shifting, and
+      before the first block.
+    max_blocks: size of the geom pool compiled into the model.
+    max_height, max_length: the pool's compiled size; draws above it are an
+      error.
+  """
+
+  def _build(self, num_blocks=60, first_block=6.0, spacing=9.0, height=0.25,
+             length=1.0, shift=0.0, layout_seed=None, min_spacing=2.0,
+             max_blocks=64, max_height=1.0, max_length=4.0, width=0.8,
+             name='block_course'):
+    self._params = dict(num_blocks=num_blocks, first_block=first_block,
+                        spacing=spacing, height=height, length=length,
+                        shift=shift)
+    self._layout_seed = layout_seed
+    self._min_spacing = float(min_spacing)
+    self._max_blocks = int(max_blocks)
+    self._max_height = float(max_height)
+    self._max_length = float(max_length)
+    self._width = float(width)
+    # Upper bound on the course's extent, for the rendered floor.
+    ground_length = max_blocks * (max_length + 20.0) + 50.0
+    super()._build(name=name, ground_length=ground_length)
+    self._blocks_body = self._mjcf_root.worldbody.add('body', name='blocks')
+    self._blocks = [
+        self._blocks_body.add(
+            'geom', name=f'block_{i}', type='box',
+            size=(max_length / 2, width / 2, max_height / 2),
+            pos=(_PARK_X - 2 * max_length * i, 0.0, max_height / 2),
+            rgba=_BLOCK_RGBA, contype=1, conaffinity=1)
+        for i in range(max_blocks)]
+    self._layout = Layout(np.zeros(0), np.zeros(0), np.zeros(0))
+
+  @property
+  def block_geoms(self):
+    return tuple(self._blocks)
+
+  @property
+  def layout(self):
+    return self._layout
+
+  def draw_layout(self, random_state):
+    """Samples a layout: the base course, then the per-block shift."""
+    base_random_state = (np.random.RandomState(self._layout_seed)
+                         if self._layout_seed is not None else random_state)
+    num_blocks = int(variation.evaluate(
+        self._params['num_blocks'], random_state=base_random_state))
+    if not 0 <= num_blocks <= self._max_blocks:
+      raise ValueError(f'num_blocks={num_blocks}: expected 0..{self._max_blocks} '
+                       '(the pool size max_blocks)')
+    first = float(variation.evaluate(
+        self._params['first_block'], random_state=base_random_state))
+    spacing = _per_block(self._params['spacing'], num_blocks, base_random_state)
+    height = _per_block(self._params['height'], num_blocks, base_random_state)
+    length = _per_block(self._params['length'], num_blocks, base_random_state)
+    for label, values, limit in (('height', height, self._max_height),
+                                 ('length', length, self._max_length)):
+      if np.any(values <= 0) or np.any(values > limit):
+        raise ValueError(f'block {label} drawn as {values.min():.3g}..'
+                         f'{values.max():.3g}: expected in (0, {limit}] '
+                         f'(max_{label} of the compiled pool)')
+    # Front faces: first block, then back face + free ground, cumulatively.
+    front = first + np.concatenate(
+        [[0.0], np.cumsum(length[:-1] + np.maximum(spacing[1:], 0.0))])
+    front = front[:num_blocks] + _per_block(
+        self._params['shift'], num_blocks, random_state)
+    # Shifts may not reorder or overlap blocks, nor crowd the start.
+    previous_back = 0.0  # the start line
+    for i in range(num_blocks):
+      front[i] = max(front[i], previous_back + self._min_spacing)
+      previous_back = front[i] + length[i]
+    return Layout(front=front, length=length, height=height)
+
+  def regenerate(self, physics, random_state):
+    """Draws this episode's layout and moves the block pool to it."""
+    self.set_layout(physics, self.draw_layout(random_state))
+
+  def set_layout(self, physics, layout):
+    """Moves and resizes the block pool to `layout`."""
+    n = layout.num_blocks
+    if n > self._max_blocks:
+      raise ValueError(f'layout has {n} blocks: expected at most {self._max_blocks}')
+    geoms = physics.bind(self._blocks)
+    size = np.array(geoms.size)
+    pos = np.array(geoms.pos)
+    size[:n, 0] = layout.length / 2
+    size[:n, 1] = self._width / 2
+    size[:n, 2] = layout.height / 2
+    pos[:n, 0] = layout.front + layout.length / 2
+    pos[:n, 2] = layout.height / 2
+    size[n:] = (self._max_length / 2, self._width / 2, self._max_height / 2)
+    pos[n:, 0] = _PARK_X - 2 * self._max_length * np.arange(self._max_blocks - n)
+    pos[n:, 2] = self._max_height / 2
+    active = (np.arange(self._max_blocks) < n).astype(np.int32)
+    geoms.size = size
+    geoms.pos = pos
+    # MuJoCo's broadphase reads the bounding sphere and box, which are
+    # computed at compile time only: keep them in step with the size.
+    geoms.rbound = np.linalg.norm(size, axis=1)
+    geoms.aabb = np.concatenate([np.zeros_like(size), size], axis=1)
+    geoms.contype = active
+    geoms.conaffinity = active
+    rgba = np.tile(_BLOCK_RGBA, (self._max_blocks, 1))
+    rgba[:, 3] = active
+    geoms.rgba = rgba
+    self._layout = layout
+
+
+def uniform(low, high):
+  """A per-block draw from [low, high], or the number itself if they agree."""
+  return low if low == high else distributions.Uniform(low, high)

@@ -1,0 +1,147 @@
+"""`load(task_name, **kwargs)`: the one way to build a task's environment.
+
+`TASK_DEFAULTS` is plain data: every keyword a task accepts and its default.
+The launcher's task configs are built from it, so a setting has one home.
+The default timing is Gym's HalfCheetah: 5 physics steps of 0.01 s per
+control step of 0.05 s, 1000 control steps (50 s) per episode. The suite's
+timing is `control_timestep=0.01, time_limit=10.0`.
+"""
+
+import copy
+
+from dm_control.composer.variation import distributions
+import numpy as np
+
+from hier_composer.arenas.blocks import BlockCourse
+from hier_composer.arenas.floor import Floor
+from hier_composer.environment import Environment
+from hier_composer.tasks.locomotion import Locomotion
+from hier_composer.tasks.locomotion import RewardWeights
+from hier_composer.tasks.obstacles import ObstacleCourse
+from hier_composer.walkers.cheetah import Cheetah
+
+_COMMON = dict(
+    time_limit=50.0,            # seconds: 1000 control steps at 0.05 s
+    control_timestep=0.05,
+    physics_timestep=0.01,
+    reset_noise_scale=0.1,      # Gym's start-state jitter
+    reward_weights=dict(forward_velocity=1.0, height_squared=0.0,
+                        vertical_velocity=0.0, abs_pitch=0.0, control=0.1),
+)
+
+LAYOUTS = ('train', 'shifted', 'random')
+
+TASK_DEFAULTS = {
+    'run': dict(_COMMON),
+    # Two weightings of the shaped reward. jump_high pays mostly for height
+    # and upward speed with a little forward speed; jump_far pays for forward
+    # speed with enough height to leave the ground in long bounds.
+    'jump_high': dict(_COMMON, reward_weights=dict(
+        forward_velocity=0.25, height_squared=6.0, vertical_velocity=1.0,
+        abs_pitch=1.0, control=0.1)),
+    'jump_far': dict(_COMMON, reward_weights=dict(
+        forward_velocity=1.0, height_squared=2.5, vertical_velocity=0.5,
+        abs_pitch=0.5, control=0.1)),
+    'obstacles': dict(
+        _COMMON,
+        layout='train',
+        train_layout_seed=0,     # the fixed course of `train` and `shifted`
+        num_blocks=60,           # ~600 m of course: 12 m/s for 50 s
+        first_block=(5.0, 7.0),  # (low, high) ranges; equal ends fix a value
+        spacing=(7.0, 11.0),     # free ground between blocks
+        block_height=(0.2, 0.3),
+        block_length=(0.5, 1.5),
+        shift=2.0,               # `shifted`: each block moves by U(-2, 2) m
+        max_obstacle_distance=20.0,
+        stuck_window=2.0,        # seconds without stuck_distance of progress
+        stuck_distance=0.5,
+    ),
+}
+
+ALL_TASKS = tuple(TASK_DEFAULTS)
+
+
+def _variation(value, name):
+  """A number, or a (low, high) range as a uniform `Variation`."""
+  if np.ndim(value) == 0:
+    return float(value)
+  if len(value) != 2 or value[0] > value[1]:
+    raise ValueError(f'{name}={value!r}: expected a number or a (low, high) '
+                     'pair with low <= high')
+  low, high = float(value[0]), float(value[1])
+  return low if low == high else distributions.Uniform(low, high)
+
+
+def _check_kwargs(task_name, kwargs):
+  if task_name not in TASK_DEFAULTS:
+    raise ValueError(f'unknown task {task_name!r}: expected one of {list(ALL_TASKS)}')
+  allowed = set(TASK_DEFAULTS[task_name]) | {'random_state'}
+  unknown = sorted(set(kwargs) - allowed)
+  if unknown:
+    raise ValueError(f'unknown argument(s) {unknown} for task {task_name!r}: '
+                     f'expected some of {sorted(allowed)}')
+
+
+def _build_arena(task_name, settings):
+  if task_name != 'obstacles':
+    return Floor()
+  layout = settings['layout']
+  if layout not in LAYOUTS:
+    raise ValueError(f'unknown layout {layout!r}: expected one of {list(LAYOUTS)}')
+  shift = float(settings['shift']) if layout == 'shifted' else 0.0
+  if shift < 0:
+    raise ValueError(f'shift={shift}: expected >= 0')
+  num_blocks = settings['num_blocks']
+  if int(num_blocks) != num_blocks or num_blocks < 0:
+    raise ValueError(f'num_blocks={num_blocks!r}: expected an integer >= 0')
+  return BlockCourse(
+      num_blocks=int(num_blocks),
+      first_block=_variation(settings['first_block'], 'first_block'),
+      spacing=_variation(settings['spacing'], 'spacing'),
+      height=_variation(settings['block_height'], 'block_height'),
+      length=_variation(settings['block_length'], 'block_length'),
+      shift=distributions.Uniform(-shift, shift) if shift else 0.0,
+      layout_seed=None if layout == 'random' else settings['train_layout_seed'],
+      max_blocks=max(int(num_blocks), 1))
+
+
+def load(task_name, **kwargs):
+  """Builds `task_name`'s `composer.Environment` (a `dm_env.Environment`).
+
+  Args:
+    task_name: one of `ALL_TASKS`.
+    **kwargs: any key of `TASK_DEFAULTS[task_name]`, and `random_state`
+      (an int seed or a `np.random.RandomState`). `reward_weights` may name
+      only the weights to change.
+  """
+  _check_kwargs(task_name, kwargs)
+  settings = copy.deepcopy(TASK_DEFAULTS[task_name])
+  random_state = kwargs.pop('random_state', None)
+  weights = dict(settings['reward_weights'])
+  weights.update(kwargs.pop('reward_weights', None) or {})
+  settings.update(kwargs)
+  for key in ('time_limit', 'control_timestep', 'physics_timestep'):
+    if not settings[key] > 0:
+      raise ValueError(f'{key}={settings[key]!r}: expected a positive number of seconds')
+  task_kwargs = dict(
+      reward_weights=RewardWeights.from_mapping(weights),
+      physics_timestep=settings['physics_timestep'],
+      control_timestep=settings['control_timestep'],
+      reset_noise_scale=settings['reset_noise_scale'])
+  walker = Cheetah()
+  arena = _build_arena(task_name, settings)
+  if task_name == 'obstacles':
+    task = ObstacleCourse(
+        walker, arena,
+        max_obstacle_distance=settings['max_obstacle_distance'],
+        stuck_window=settings['stuck_window'],
+        stuck_distance=settings['stuck_distance'], **task_kwargs)
+  else:
+    task = Locomotion(walker, arena, **task_kwargs)
+  # Composer compares the accumulated physics time with the limit: stop half
+  # a physics step early so float round-off cannot add one control step.
+  return Environment(
+      task, time_limit=settings['time_limit'] - settings['physics_timestep'] / 2,
+      random_state=random_state, strip_singleton_obs_buffer_dim=True,
+      recompile_mjcf_every_episode=False,
+      raise_exception_on_physics_error=False)

@@ -1,0 +1,126 @@
+"""Flat-ground locomotion: one task class, the reward's weights are data.
+
+Every task of the project scores a control step with the report's shaped
+reward
+
+    r = c1 * v_x + c2 * z**2 + c3 * v_z - c4 * |theta| - c5 * |u|**2
+
+where v_x is the torso's forward speed averaged over the control step (the
+distance covered divided by the control timestep, as in Gym's HalfCheetah),
+z the torso height, v_z the torso's vertical velocity and theta its pitch,
+all read after the step, and u the action clipped to the actuators' range.
+`run` is the special case c1=1, c5=0.1: Gym's HalfCheetah reward. The
+forward speed is not capped.
+"""
+
+import dataclasses
+
+from dm_control import composer
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardWeights:
+  """c1..c5 of the shaped reward (see the module docstring)."""
+  forward_velocity: float = 1.0
+  height_squared: float = 0.0
+  vertical_velocity: float = 0.0
+  abs_pitch: float = 0.0
+  control: float = 0.1
+
+  @classmethod
+  def from_mapping(cls, mapping):
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(mapping) - names)
+    if unknown:
+      raise ValueError(f'unknown reward weight(s) {unknown}: expected some of '
+                       f'{sorted(names)}')
+    return cls(**{k: float(v) for k, v in mapping.items()})
+
+
+class Locomotion(composer.Task):
+  """The cheetah on an arena, scored by the shaped reward."""
+
+  def __init__(self, walker, arena, reward_weights=RewardWeights(),
+               physics_timestep=0.01, control_timestep=0.05,
+               reset_noise_scale=0.1):
+    self._walker = walker
+    self._arena = arena
+    self._arena.attach(self._walker)
+    self._weights = reward_weights
+    self._reset_noise_scale = reset_noise_scale
+    for obs in self._walker.observables.proprioception:
+      obs.enabled = True
+    self.set_timesteps(control_timestep=control_timestep,
+                       physics_timestep=physics_timestep)
+    self._x_before = 0.0
+    self._x_start = 0.0
+    self._reward = 0.0
+    self._reward_terms = {}
+    self._action = None
+
+  @property
+  def root_entity(self):
+    return self._arena
+
+  @property
+  def walker(self):
+    return self._walker
+
+  @property
+  def arena(self):
+    return self._arena
+
+  @property
+  def reward_weights(self):
+    return self._weights
+
+  def initialize_episode(self, physics, random_state):
+    # Gym's HalfCheetah start: the zero pose, jittered.
+    noise = self._reset_noise_scale
+    joints = physics.bind(self._walker.all_joints)
+    joints.qpos = random_state.uniform(-noise, noise, size=len(joints.qpos))
+    joints.qvel = noise * random_state.standard_normal(size=len(joints.qvel))
+    physics.forward()  # derived quantities (xpos, xipos) for what follows
+    self._x_start = self._x_before = self.torso_x(physics)
+    self._reward = 0.0
+
+  def torso_x(self, physics):
+    return float(self._walker.root_qpos(physics)[0])
+
+  def after_compile(self, physics, random_state):
+    self._ctrl_range = np.array(physics.model.actuator_ctrlrange).T
+
+  def before_step(self, physics, action, random_state):
+    self._action = np.clip(action, *self._ctrl_range)
+    physics.set_control(self._action)
+    self._x_before = self.torso_x(physics)
+
+  def after_step(self, physics, random_state):
+    self._reward_terms = self.reward_terms(physics)
+    w = self._weights
+    t = self._reward_terms
+    self._reward = (w.forward_velocity * t['forward_velocity']
+                    + w.height_squared * t['height_squared']
+                    + w.vertical_velocity * t['vertical_velocity']
+                    - w.abs_pitch * t['abs_pitch']
+                    - w.control * t['control'])
+
+  def reward_terms(self, physics):
+    """The unweighted terms of the reward for the step just taken."""
+    x, _, pitch = self._walker.root_qpos(physics)
+    return {
+        'forward_velocity': (x - self._x_before) / self.control_timestep,
+        'height_squared': float(self._walker.torso_height(physics)) ** 2,
+        'vertical_velocity': float(self._walker.root_qvel(physics)[1]),
+        'abs_pitch': abs(float(pitch)),
+        'control': float(np.dot(self._action, self._action)),
+    }
+
+  def get_reward(self, physics):
+    return self._reward
+
+  def episode_metrics(self, physics):
+    """Per-episode figures beside the return; read at the episode's end."""
+    return {'distance': self.torso_x(physics) - self._x_start,
+            'upside_down': bool(self._walker.is_upside_down(physics))}

@@ -1,0 +1,83 @@
+"""The obstacle course: forward progress over a `BlockCourse`.
+
+The reward is the `run` reward (forward speed minus control cost). The
+observation adds, to the walker's proprioception, the horizontal distance
+from the torso's center of mass to the nearest block not yet passed (zero
+while above it) and that block's height; past the last block they read
+`max_obstacle_distance` and 0.
+"""
+
+import collections
+
+from dm_control import composer
+from dm_control.composer.observation import observable
+import numpy as np
+
+from hier_composer.tasks.locomotion import Locomotion
+
+
+class ObstacleCourse(Locomotion):
+  """Run as far as possible through a course of blocks."""
+
+  def __init__(self, walker, arena, max_obstacle_distance=20.0,
+               stuck_window=2.0, stuck_distance=0.5, **kwargs):
+    super().__init__(walker, arena, **kwargs)
+    self._max_obstacle_distance = float(max_obstacle_distance)
+    self._stuck_window = float(stuck_window)
+    self._stuck_distance = float(stuck_distance)
+    self._recent_x = collections.deque()
+    self._nearest = np.array([self._max_obstacle_distance, 0.0])
+    # Both read the value computed once per control step (after_step).
+    self._obstacle_observables = collections.OrderedDict(
+        obstacle_distance=observable.Generic(lambda _: self._nearest[0:1]),
+        obstacle_height=observable.Generic(lambda _: self._nearest[1:2]))
+    for obs in self._obstacle_observables.values():
+      obs.enabled = True
+
+  @property
+  def task_observables(self):
+    return self._obstacle_observables
+
+  def torso_com_x(self, physics):
+    return float(self._walker.torso_com(physics)[0])
+
+  def nearest_obstacle(self, physics):
+    """[distance, height] of the first block whose back face is ahead."""
+    layout = self._arena.layout
+    x = self.torso_com_x(physics)
+    i = int(np.searchsorted(layout.back, x, side='right'))
+    if i == layout.num_blocks:
+      return np.array([self._max_obstacle_distance, 0.0])
+    distance = min(max(layout.front[i] - x, 0.0), self._max_obstacle_distance)
+    return np.array([distance, layout.height[i]])
+
+  def initialize_episode(self, physics, random_state):
+    super().initialize_episode(physics, random_state)
+    self._arena.regenerate(physics, random_state)
+    self._nearest = self.nearest_obstacle(physics)
+    window_steps = max(1, int(round(self._stuck_window / self.control_timestep)))
+    self._recent_x = collections.deque(maxlen=window_steps + 1)
+    self._recent_x.append(self.torso_com_x(physics))
+
+  def after_step(self, physics, random_state):
+    super().after_step(physics, random_state)
+    self._nearest = self.nearest_obstacle(physics)
+    self._recent_x.append(self.torso_com_x(physics))
+
+  def is_over_block(self, physics):
+    layout = self._arena.layout
+    x = self.torso_com_x(physics)
+    return bool(np.any((layout.front <= x) & (x <= layout.back)))
+
+  def is_stuck_on_block(self, physics):
+    """Over a block and (nearly) no progress within the last stuck_window."""
+    full = len(self._recent_x) == self._recent_x.maxlen
+    progress = self._recent_x[-1] - self._recent_x[0]
+    return full and progress < self._stuck_distance and self.is_over_block(physics)
+
+  def episode_metrics(self, physics):
+    metrics = super().episode_metrics(physics)
+    metrics['blocks_cleared'] = int(
+        np.sum(self._arena.layout.back < self.torso_com_x(physics)))
+    metrics['stuck_on_block'] = self.is_stuck_on_block(physics)
+    return metrics

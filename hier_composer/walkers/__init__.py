@@ -1,0 +1,3 @@
+"""Walkers: the bodies an agent controls."""
+
+from hier_composer.walkers.cheetah import Cheetah

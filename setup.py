@@ -1,0 +1,29 @@
+"""hier-composer: hierarchical RL for MuJoCo locomotion on dm_control Composer."""
+
+import setuptools
+
+setuptools.setup(
+    name='hier-composer',
+    version='0.1.0',
+    description='Hierarchical reinforcement learning for HalfCheetah locomotion '
+                'on dm_control Composer and PyTorch',
+    long_description=open('README.md').read(),
+    long_description_content_type='text/markdown',
+    python_requires='>=3.10',
+    packages=setuptools.find_packages(include=['hier_composer*', 'agents*', 'launch*']),
+    package_data={'launch': ['configs/*.py', 'sweeps/*.py']},
+    install_requires=[
+        'dm-control>=1.0.20,<2',
+        'mujoco>=3.1,<5',
+        'torch>=2.2,<3',
+        'absl-py>=1.4',
+        'ml-collections>=0.1.1',
+        'dm-env>=1.6',
+        'numpy>=1.24',
+        'pillow>=9',
+    ],
+    extras_require={
+        'test': ['pytest>=7'],
+        'sweep': ['ray[default]>=2.9'],
+    },
+)
