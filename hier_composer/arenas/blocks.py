@@ -4,6 +4,8 @@ The block geoms are a fixed pool built once into the MJCF at their largest
 size. Each episode draws a layout from `composer.variation` distributions and
 moves and resizes the pool through `physics.bind`, so a reset never recompiles
 the model (a recompile costs 50-90 ms here; moving the pool well under 1 ms).
+A block may be drawn smaller than the compiled size, never larger: MuJoCo's
+collision bounds are computed at compile time.
 Unused blocks are parked far behind the start, invisible and collision-free.
 """
 
@@ -85,14 +87,20 @@ class BlockCourse(Floor):
     # Upper bound on the course's extent, for the rendered floor.
     ground_length = max_blocks * (max_length + 20.0) + 50.0
     super()._build(name=name, ground_length=ground_length)
-    self._blocks_body = self._mjcf_root.worldbody.add('body', name='blocks')
-    self._blocks = [
-        self._blocks_body.add(
-            'geom', name=f'block_{i}', type='box',
-            size=(max_length / 2, width / 2, max_height / 2),
-            pos=(_PARK_X - 2 * max_length * i, 0.0, max_height / 2),
-            rgba=_BLOCK_RGBA, contype=1, conaffinity=1)
-        for i in range(max_blocks)]
+    # One body per block: MuJoCo's midphase keeps a bounding volume per body,
+    # computed at compile time in the body's frame, so blocks are moved by
+    # their body and only shrink below the compiled size, never grow past it.
+    self._block_bodies = []
+    self._blocks = []
+    for i in range(max_blocks):
+      body = self._mjcf_root.worldbody.add(
+          'body', name=f'block_{i}', pos=(_PARK_X - 2 * max_length * i, 0, 0))
+      self._block_bodies.append(body)
+      self._blocks.append(body.add(
+          'geom', name=f'block_{i}', type='box',
+          size=(max_length / 2, width / 2, max_height / 2),
+          pos=(0.0, 0.0, max_height / 2), rgba=_BLOCK_RGBA,
+          contype=1, conaffinity=1))
     self._layout = Layout(np.zeros(0), np.zeros(0), np.zeros(0))
 
   @property
@@ -144,22 +152,22 @@ class BlockCourse(Floor):
     n = layout.num_blocks
     if n > self._max_blocks:
       raise ValueError(f'layout has {n} blocks: expected at most {self._max_blocks}')
+    bodies = physics.bind(self._block_bodies)
     geoms = physics.bind(self._blocks)
-    size = np.array(geoms.size)
-    pos = np.array(geoms.pos)
+    size = np.tile((self._max_length / 2, self._width / 2, self._max_height / 2),
+                   (self._max_blocks, 1))
     size[:n, 0] = layout.length / 2
-    size[:n, 1] = self._width / 2
     size[:n, 2] = layout.height / 2
-    pos[:n, 0] = layout.front + layout.length / 2
-    pos[:n, 2] = layout.height / 2
-    size[n:] = (self._max_length / 2, self._width / 2, self._max_height / 2)
-    pos[n:, 0] = _PARK_X - 2 * self._max_length * np.arange(self._max_blocks - n)
-    pos[n:, 2] = self._max_height / 2
+    body_pos = np.zeros((self._max_blocks, 3))
+    body_pos[:n, 0] = layout.front + layout.length / 2
+    body_pos[n:, 0] = _PARK_X - 2 * self._max_length * np.arange(self._max_blocks - n)
+    geom_pos = np.zeros((self._max_blocks, 3))
+    geom_pos[:, 2] = size[:, 2]
     active = (np.arange(self._max_blocks) < n).astype(np.int32)
+    bodies.pos = body_pos
     geoms.size = size
-    geoms.pos = pos
-    # MuJoCo's broadphase reads the bounding sphere and box, which are
-    # computed at compile time only: keep them in step with the size.
+    geoms.pos = geom_pos
+    # The geom's own bounding sphere and box are compile-time values too.
     geoms.rbound = np.linalg.norm(size, axis=1)
     geoms.aabb = np.concatenate([np.zeros_like(size), size], axis=1)
     geoms.contype = active

@@ -1,0 +1,193 @@
+"""The tasks: dm_env conformance, timing, rewards, observations, metrics."""
+
+import unittest
+
+from dm_env import test_utils
+import numpy as np
+import pytest
+
+import hier_composer
+from hier_composer.arenas.blocks import Layout
+
+PROPRIO = {'walker/joints_pos': (6,), 'walker/joints_vel': (6,),
+           'walker/torso_height': (1,), 'walker/torso_pitch': (1,),
+           'walker/torso_velocity': (3,)}
+
+
+def _conformance_case(task_name):
+  class Case(test_utils.EnvironmentTestMixin, unittest.TestCase):
+
+    def make_object_under_test(self):
+      return hier_composer.load(task_name, time_limit=1.0, random_state=0)
+
+  Case.__name__ = Case.__qualname__ = f'Test{task_name.title()}Conformance'
+  return Case
+
+
+TestRunConformance = _conformance_case('run')
+TestJumpHighConformance = _conformance_case('jump_high')
+TestJumpFarConformance = _conformance_case('jump_far')
+TestObstaclesConformance = _conformance_case('obstacles')
+
+
+@pytest.mark.parametrize('task_name', hier_composer.ALL_TASKS)
+def test_specs(task_name):
+  env = hier_composer.load(task_name, random_state=0)
+  expected = dict(PROPRIO)
+  if task_name == 'obstacles':
+    expected.update(obstacle_distance=(1,), obstacle_height=(1,))
+  spec = env.observation_spec()
+  assert {k: v.shape for k, v in spec.items()} == expected
+  obs = env.reset().observation
+  assert {k: v.shape for k, v in obs.items()} == expected
+  action = env.action_spec()
+  assert action.shape == (6,)
+  np.testing.assert_array_equal(action.minimum, -1)
+  np.testing.assert_array_equal(action.maximum, 1)
+
+
+@pytest.mark.parametrize('control_timestep,time_limit', [(0.05, 50.0), (0.01, 10.0)])
+def test_episode_has_1000_control_steps(control_timestep, time_limit):
+  env = hier_composer.load('run', control_timestep=control_timestep,
+                           time_limit=time_limit, random_state=0)
+  assert env.control_timestep() == pytest.approx(control_timestep)
+  env.reset()
+  steps = 0
+  while not env.step(np.zeros(6)).last():
+    steps += 1
+  assert steps + 1 == 1000
+
+
+@pytest.mark.parametrize('task_name', hier_composer.ALL_TASKS)
+def test_same_seed_same_actions_same_episode(task_name):
+  rng = np.random.RandomState(0)
+  actions = rng.uniform(-1, 1, size=(30, 6))
+  runs = []
+  for _ in range(2):
+    env = hier_composer.load(task_name, random_state=7)
+    trace = [env.reset().observation]
+    for a in actions:
+      ts = env.step(a)
+      trace.append((ts.reward, ts.observation))
+    runs.append(trace)
+  for a, b in zip(*runs):
+    np.testing.assert_equal(a, b)
+  other = hier_composer.load(task_name, random_state=8).reset().observation
+  assert not np.array_equal(other['walker/joints_pos'], runs[0][0]['walker/joints_pos'])
+
+
+@pytest.mark.parametrize('task_name', ['run', 'jump_high', 'jump_far'])
+def test_reward_matches_hand_computed_formula(task_name):
+  env = hier_composer.load(task_name, random_state=0)
+  w = hier_composer.TASK_DEFAULTS[task_name]['reward_weights']
+  env.reset()
+  physics = env.physics  # the first reset compiles the model anew
+  rng = np.random.RandomState(1)
+  for _ in range(20):
+    x_before = float(physics.data.qpos[0])
+    action = rng.uniform(-1.5, 1.5, size=6)  # out of range: clipped
+    ts = env.step(action)
+    u = np.clip(action, -1, 1)
+    z = float(physics.named.data.xpos['walker/torso', 'z'])
+    expected = (w['forward_velocity'] * (physics.data.qpos[0] - x_before) / 0.05
+                + w['height_squared'] * z ** 2
+                + w['vertical_velocity'] * physics.data.qvel[1]
+                - w['abs_pitch'] * abs(physics.data.qpos[2])
+                - w['control'] * np.sum(u ** 2))
+    assert ts.reward == pytest.approx(expected, rel=1e-9, abs=1e-9)
+
+
+def test_jump_weightings_differ():
+  weights = [hier_composer.TASK_DEFAULTS[t]['reward_weights'] for t in ('jump_high', 'jump_far')]
+  assert weights[0] != weights[1]
+  assert all(w['height_squared'] > 0 and w['abs_pitch'] > 0 for w in weights)
+
+
+def test_reward_weights_are_overridable():
+  env = hier_composer.load('run', reward_weights={'control': 0.0}, random_state=0)
+  env.reset()
+  x = float(env.physics.data.qpos[0])
+  ts = env.step(np.ones(6))
+  assert ts.reward == pytest.approx((env.physics.data.qpos[0] - x) / 0.05)
+
+
+def test_observations_read_the_physics_state():
+  env = hier_composer.load('run', random_state=0)
+  obs = env.reset().observation
+  physics = env.physics
+  np.testing.assert_array_equal(obs['walker/joints_pos'], physics.data.qpos[3:])
+  np.testing.assert_array_equal(obs['walker/joints_vel'], physics.data.qvel[3:])
+  np.testing.assert_array_equal(obs['walker/torso_velocity'], physics.data.qvel[:3])
+  np.testing.assert_array_equal(obs['walker/torso_pitch'], physics.data.qpos[2:3])
+  assert obs['walker/torso_height'][0] == pytest.approx(0.7 + physics.data.qpos[1])
+
+
+ONE_BLOCK = Layout(np.array([3.0]), np.array([1.0]), np.array([0.25]))
+
+
+def _place(env, com_x):
+  """Moves the cheetah so that its torso's center of mass is at com_x."""
+  physics = env.physics
+  offset = com_x - env.task.walker.torso_com(physics)[0]
+  physics.data.qpos[0] += offset
+  physics.forward()
+
+
+@pytest.mark.parametrize('com_x,distance,height', [
+    (1.0, 2.0, 0.25),     # before the block: distance to its front face
+    (3.4, 0.0, 0.25),     # above it
+    (4.5, 20.0, 0.0),     # past the last block: max distance, no height
+])
+def test_obstacle_distance_before_above_and_past_a_block(com_x, distance, height):
+  env = hier_composer.load('obstacles', num_blocks=1, random_state=0)
+  env.reset()
+  env.task.arena.set_layout(env.physics, ONE_BLOCK)
+  _place(env, com_x)
+  np.testing.assert_allclose(env.task.nearest_obstacle(env.physics), [distance, height],
+                             atol=1e-9)
+
+
+def test_obstacle_observation_tracks_the_torso_during_an_episode():
+  env = hier_composer.load('obstacles', random_state=0)
+  ts = env.reset()
+  layout = env.task.arena.layout
+  for _ in range(10):
+    com_x = env.task.walker.torso_com(env.physics)[0]
+    assert ts.observation['obstacle_distance'][0] == pytest.approx(layout.front[0] - com_x)
+    assert ts.observation['obstacle_height'][0] == layout.height[0]
+    ts = env.step(np.zeros(6))
+
+
+def test_episode_metrics_blocks_cleared_and_stuck_on_block():
+  env = hier_composer.load('obstacles', num_blocks=2, random_state=0,
+                           reset_noise_scale=0.0)
+  env.reset()
+  env.task.arena.set_layout(
+      env.physics, Layout(np.array([-1.5, 8.0]), np.array([3.0, 1.0]), np.array([0.3, 0.3])))
+  for _ in range(60):   # 3 s motionless on top of block 0
+    env.step(np.zeros(6))
+  metrics = env.task.episode_metrics(env.physics)
+  assert metrics['stuck_on_block'] and metrics['blocks_cleared'] == 0
+  assert not metrics['upside_down']
+  _place(env, 9.5)
+  env.step(np.zeros(6))
+  metrics = env.task.episode_metrics(env.physics)
+  assert metrics['blocks_cleared'] == 2 and not metrics['stuck_on_block']
+
+
+def test_upside_down_metric():
+  env = hier_composer.load('run', random_state=0)
+  env.reset()
+  env.physics.data.qpos[2] = np.pi
+  env.physics.forward()
+  assert env.task.episode_metrics(env.physics)['upside_down']
+
+
+def test_distance_metric_is_progress_since_reset():
+  env = hier_composer.load('run', random_state=0)
+  env.reset()
+  start = float(env.physics.data.qpos[0])
+  for _ in range(20):
+    env.step(np.ones(6) * 0.3)
+  assert env.task.episode_metrics(env.physics)['distance'] == pytest.approx(
+      env.physics.data.qpos[0] - start)
