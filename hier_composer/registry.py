@@ -36,12 +36,13 @@ TASK_DEFAULTS = {
     # Two weightings of the shaped reward. jump_high pays mostly for height
     # and upward speed with a little forward speed; jump_far pays for forward
     # speed with enough height to leave the ground in long bounds.
+    # Rearing up on the hind legs is kept below hopping by the pitch term.
     'jump_high': dict(_COMMON, reward_weights=dict(
-        forward_velocity=0.25, height_squared=6.0, vertical_velocity=1.0,
-        abs_pitch=1.0, control=0.1)),
+        forward_velocity=0.25, height_squared=8.0, vertical_velocity=1.0,
+        abs_pitch=2.0, control=0.1)),
     'jump_far': dict(_COMMON, reward_weights=dict(
-        forward_velocity=1.0, height_squared=2.5, vertical_velocity=0.5,
-        abs_pitch=0.5, control=0.1)),
+        forward_velocity=1.0, height_squared=5.0, vertical_velocity=0.5,
+        abs_pitch=1.5, control=0.1)),
     'obstacles': dict(
         _COMMON,
         layout='train',

@@ -1,0 +1,1 @@
+"""PyTorch agents. They know `dm_env` specs, not Composer."""

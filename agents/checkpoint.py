@@ -1,0 +1,94 @@
+"""The one checkpoint format: a torch file of plain data, saved atomically.
+
+A checkpoint is a dict:
+
+    format     FORMAT (a version string)
+    agent      the agent's name ('ddpg', 'dqn', 'a2c', 'dqn_meta')
+    config     the experiment config, as JSON text
+    env        `specs.describe_environment(...)`: observation keys and
+               shapes, action spec
+    state      the agent's `state_dict()` (networks, optimizers, noise, RNG,
+               and the replay buffer unless saved policy-only)
+    progress   training counters, RNG states of the loop, learning curve
+
+Only tensors, numbers, strings, lists and dicts, so `torch.load(...,
+weights_only=True)` reads it and a checkpoint cannot run code. Writes go to
+a temporary file in the same folder, fsync'ed and renamed over the target,
+so a killed process leaves the previous checkpoint intact.
+"""
+
+import json
+import os
+import pickle
+import zipfile
+
+import numpy as np
+import torch
+
+FORMAT = 'hier-composer/1'
+
+
+class CheckpointError(ValueError):
+  """A checkpoint that is missing, unreadable or does not match."""
+
+
+def save(path, payload):
+  payload = dict(payload, format=FORMAT)
+  path = os.fspath(path)
+  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+  tmp = f'{path}.tmp.{os.getpid()}'
+  try:
+    with open(tmp, 'wb') as f:
+      torch.save(payload, f)
+      f.flush()
+      os.fsync(f.fileno())
+    os.replace(tmp, path)
+  finally:
+    if os.path.exists(tmp):
+      os.remove(tmp)
+
+
+def load(path, agent=None, env=None):
+  """Reads a checkpoint; `agent` and `env` (descriptions) are checked if given."""
+  path = os.fspath(path)
+  if not os.path.isfile(path):
+    raise CheckpointError(f'checkpoint {path}: no such file')
+  try:
+    payload = torch.load(path, map_location='cpu', weights_only=True)
+  except (RuntimeError, EOFError, pickle.UnpicklingError, zipfile.BadZipFile) as e:
+    raise CheckpointError(f'checkpoint {path}: unreadable or truncated ({e})') from None
+  if not isinstance(payload, dict) or payload.get('format') != FORMAT:
+    raise CheckpointError(f'checkpoint {path}: not a {FORMAT} checkpoint')
+  if agent is not None and payload['agent'] != agent:
+    raise CheckpointError(f"checkpoint {path}: holds agent {payload['agent']!r}, "
+                          f'expected {agent!r}')
+  if env is not None:
+    check_env(path, payload['env'], env)
+  return payload
+
+
+def check_env(path, saved, expected):
+  """Names the first difference between two environment descriptions."""
+  for part in ('observation', 'action'):
+    if saved[part] != expected[part]:
+      raise CheckpointError(
+          f'checkpoint {path}: {part} spec differs: saved {_short(saved[part])}, '
+          f'expected {_short(expected[part])}')
+
+
+def _short(description):
+  if 'shapes' in description:
+    sizes = {k: v for k, v in description['shapes'].items()}
+    return f'{sum(int(np.prod(s)) for s in sizes.values())} numbers from {sizes}'
+  return json.dumps(description)
+
+
+def numpy_rng_state(rng):
+  kind, keys, pos, has_gauss, cached = rng.get_state()
+  return {'kind': kind, 'keys': torch.from_numpy(keys.astype(np.int64)),
+          'pos': int(pos), 'has_gauss': int(has_gauss), 'cached': float(cached)}
+
+
+def set_numpy_rng_state(rng, state):
+  rng.set_state((state['kind'], state['keys'].numpy().astype(np.uint32),
+                 state['pos'], state['has_gauss'], state['cached']))

@@ -1,0 +1,26 @@
+"""The interface every agent implements, and the transition it learns from.
+
+    action = agent.select_action(observation, explore=True)
+    agent.observe(Transition(observation, action, reward, discount,
+                             next_observation, last))
+    metrics = agent.update()       # {} until there is enough data
+    agent.state_dict() / agent.load_state_dict(state)
+
+Observations are `dm_env` observation dicts; each agent flattens them with
+its `specs.ObservationFlattener`, the one flattening path of the project.
+`discount` is the environment's: 0 on a true termination, 1 at a time limit
+(so the learner still bootstraps there); `last` marks the episode's end.
+"""
+
+import typing
+
+import numpy as np
+
+
+class Transition(typing.NamedTuple):
+  observation: dict
+  action: np.ndarray
+  reward: float
+  discount: float
+  next_observation: dict
+  last: bool

@@ -1,0 +1,185 @@
+"""DDPG (Lillicrap et al. 2015), as in OpenAI Baselines: layer norm and
+adaptive parameter noise by default; Gaussian or Ornstein-Uhlenbeck action
+noise by config.
+
+Readable top to bottom: act, store, sample, critic step, actor step, soft
+target update. Speed comes from fused Adam, one `_foreach` target update and
+no gradient work on the critic's weights during the actor step.
+"""
+
+import copy
+
+import numpy as np
+import torch
+from torch.nn import functional as F
+
+from agents import checkpoint
+from agents import noise
+from agents.networks import Actor
+from agents.networks import Critic
+from agents.replay import ReplayBuffer
+from agents.specs import ObservationFlattener
+
+EXPLORATION = ('param', 'gaussian', 'ou')
+
+
+def make_adam(params, lr):
+  """Fused Adam where this torch build has it on CPU, else foreach."""
+  try:
+    return torch.optim.Adam(params, lr=lr, fused=True)
+  except (RuntimeError, TypeError):
+    return torch.optim.Adam(params, lr=lr, foreach=True)
+
+
+class DDPG:
+  """Deterministic actor-critic for a bounded continuous action spec."""
+
+  def __init__(self, observation_spec, action_spec, config, seed,
+               observation_keys=None):
+    if config.exploration not in EXPLORATION:
+      raise ValueError(f'exploration={config.exploration!r}: expected one of '
+                       f'{list(EXPLORATION)}')
+    self.config = config
+    self.flatten = ObservationFlattener(observation_spec, observation_keys)
+    self.action_low = np.asarray(action_spec.minimum, np.float32)
+    self.action_high = np.asarray(action_spec.maximum, np.float32)
+    action_size = int(np.prod(action_spec.shape))
+    obs_size = self.flatten.size
+    self.rng = np.random.RandomState(seed)
+    self.generator = torch.Generator().manual_seed(seed)
+    torch.manual_seed(seed)
+
+    hidden = tuple(config.hidden_sizes)
+    self.actor = Actor(obs_size, action_size, hidden, config.layer_norm,
+                       self.action_low, self.action_high)
+    self.critic = Critic(obs_size, action_size, hidden, config.layer_norm)
+    self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)
+    self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
+    self.actor_opt = make_adam(self.actor.parameters(), config.actor_lr)
+    self.critic_opt = make_adam(self.critic.parameters(), config.critic_lr)
+    self._online = list(self.actor.parameters()) + list(self.critic.parameters())
+    self._target = (list(self.actor_target.parameters())
+                    + list(self.critic_target.parameters()))
+
+    self.replay = ReplayBuffer(config.replay_capacity, obs_size, (action_size,))
+    self.action_noise = None
+    self.param_noise = None
+    if config.exploration == 'gaussian':
+      self.action_noise = noise.GaussianActionNoise(config.action_noise_stddev, action_size)
+    elif config.exploration == 'ou':
+      self.action_noise = noise.OrnsteinUhlenbeckActionNoise(
+          config.action_noise_stddev, action_size)
+    else:
+      self.param_noise = noise.AdaptiveParameterNoise(
+          self.actor, config.param_noise_initial_stddev,
+          config.param_noise_target_stddev, config.param_noise_adaptation)
+      self.param_noise.perturb(self.actor, self.generator)
+    self.steps = 0
+    self.updates = 0
+
+  # Acting -----------------------------------------------------------------
+
+  @torch.inference_mode()
+  def select_action(self, observation, explore):
+    if explore and self.steps < self.config.random_steps:
+      return self.rng.uniform(self.action_low, self.action_high).astype(np.float32)
+    obs = torch.from_numpy(self.flatten(observation))
+    actor = self.param_noise.perturbed_actor if (explore and self.param_noise) else self.actor
+    action = actor(obs).numpy()
+    if explore and self.action_noise is not None:
+      action = action + self.action_noise.sample(self.rng) * (
+          self.action_high - self.action_low) / 2
+    return np.clip(action, self.action_low, self.action_high)
+
+  def observe(self, transition):
+    self.replay.add(self.flatten(transition.observation), transition.action,
+                    transition.reward, transition.discount,
+                    self.flatten(transition.next_observation))
+    self.steps += 1
+    if transition.last:
+      if self.action_noise is not None:
+        self.action_noise.reset()
+      if self.param_noise is not None:
+        self.param_noise.perturb(self.actor, self.generator)
+
+  # Learning ---------------------------------------------------------------
+
+  def update(self):
+    config = self.config
+    if self.steps < config.learning_starts or self.replay.size < config.batch_size:
+      return {}
+    metrics = {}
+    for _ in range(config.updates_per_step):
+      metrics = self._update_once()
+    if self.param_noise is not None and self.steps % config.param_noise_adapt_every == 0:
+      obs = self.replay.sample(config.batch_size, self.rng)[0]
+      metrics['param_noise_distance'] = self.param_noise.adapt(
+          self.actor, obs, self.generator)
+      metrics['param_noise_stddev'] = self.param_noise.stddev
+    return metrics
+
+  def _update_once(self):
+    config = self.config
+    obs, action, reward, discount, next_obs = self.replay.sample(
+        config.batch_size, self.rng)
+    with torch.no_grad():
+      next_q = self.critic_target(next_obs, self.actor_target(next_obs))
+      target_q = reward + config.gamma * discount * next_q
+    critic_loss = F.mse_loss(self.critic(obs, action), target_q)
+    self.critic_opt.zero_grad(set_to_none=True)
+    critic_loss.backward()
+    self.critic_opt.step()
+
+    self.critic.requires_grad_(False)  # the actor step needs dQ/da only
+    actor_loss = -self.critic(obs, self.actor(obs)).mean()
+    self.actor_opt.zero_grad(set_to_none=True)
+    actor_loss.backward()
+    self.actor_opt.step()
+    self.critic.requires_grad_(True)
+
+    with torch.no_grad():
+      torch._foreach_lerp_(self._target, self._online, config.tau)
+    self.updates += 1
+    critic_loss, actor_loss = critic_loss.item(), actor_loss.item()
+    if not (np.isfinite(critic_loss) and np.isfinite(actor_loss)):
+      raise FloatingPointError(
+          f'non-finite DDPG loss at update {self.updates}: critic {critic_loss}, '
+          f'actor {actor_loss}')
+    return {'critic_loss': critic_loss, 'actor_loss': actor_loss}
+
+  # Saving -----------------------------------------------------------------
+
+  def state_dict(self, include_replay=True):
+    state = {
+        'actor': self.actor.state_dict(), 'critic': self.critic.state_dict(),
+        'actor_target': self.actor_target.state_dict(),
+        'critic_target': self.critic_target.state_dict(),
+        'actor_opt': self.actor_opt.state_dict(),
+        'critic_opt': self.critic_opt.state_dict(),
+        'steps': self.steps, 'updates': self.updates,
+        'rng': checkpoint.numpy_rng_state(self.rng),
+        'generator': self.generator.get_state(),
+        'action_noise': self.action_noise.state_dict() if self.action_noise else {},
+        'param_noise': self.param_noise.state_dict() if self.param_noise else {},
+    }
+    if include_replay:
+      state['replay'] = self.replay.state_dict()
+    return state
+
+  def load_state_dict(self, state):
+    for name in ('actor', 'critic', 'actor_target', 'critic_target',
+                 'actor_opt', 'critic_opt'):
+      getattr(self, name).load_state_dict(state[name])
+    self.steps, self.updates = state['steps'], state['updates']
+    checkpoint.set_numpy_rng_state(self.rng, state['rng'])
+    self.generator.set_state(state['generator'])
+    if self.action_noise:
+      self.action_noise.load_state_dict(state['action_noise'])
+    if self.param_noise:
+      self.param_noise.load_state_dict(state['param_noise'])
+    if 'replay' in state:
+      self.replay.load_state_dict(state['replay'])
+
+  def policy(self):
+    """The deterministic policy as a module: flattened obs -> action."""
+    return self.actor

@@ -1,0 +1,1 @@
+"""Launchers: configs, the training loop, evaluation, plots and sweeps."""

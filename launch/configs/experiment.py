@@ -1,0 +1,28 @@
+"""The experiment config: task x agent, plus the loop's own settings."""
+
+import importlib
+
+import ml_collections
+
+from launch.configs import tasks
+
+AGENT_CONFIGS = ('ddpg',)
+
+
+def get_config(task_name='run', agent_name='ddpg'):
+  if agent_name not in AGENT_CONFIGS:
+    raise ValueError(f'unknown agent {agent_name!r}: expected one of {list(AGENT_CONFIGS)}')
+  agent_module = importlib.import_module(f'launch.configs.{agent_name}')
+  config = ml_collections.ConfigDict(dict(
+      task=tasks.get_config(task_name),
+      agent=agent_module.get_config(),
+      seed=0,
+      total_steps=100_000,
+      eval_every=10_000,
+      eval_episodes=5,
+      checkpoint_every=10_000,
+      log_every=5_000,
+      torch_threads=1,
+  ))
+  config.update(agent_module.experiment_overrides())
+  return config
