@@ -17,18 +17,11 @@ from agents import checkpoint
 from agents import noise
 from agents.networks import Actor
 from agents.networks import Critic
+from agents.networks import make_adam
 from agents.replay import ReplayBuffer
 from agents.specs import ObservationFlattener
 
 EXPLORATION = ('param', 'gaussian', 'ou')
-
-
-def make_adam(params, lr):
-  """Fused Adam where this torch build has it on CPU, else foreach."""
-  try:
-    return torch.optim.Adam(params, lr=lr, fused=True)
-  except (RuntimeError, TypeError):
-    return torch.optim.Adam(params, lr=lr, foreach=True)
 
 
 class DDPG:

@@ -46,3 +46,12 @@ class Critic(nn.Module):
 
   def forward(self, obs, action):
     return self.net(torch.cat([obs, action], dim=-1)).squeeze(-1)
+
+
+def make_adam(params, lr):
+  """Fused Adam (one kernel for all parameters) where this torch build has it
+  on CPU, else the foreach implementation."""
+  try:
+    return torch.optim.Adam(params, lr=lr, fused=True)
+  except (RuntimeError, TypeError):
+    return torch.optim.Adam(params, lr=lr, foreach=True)

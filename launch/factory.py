@@ -2,10 +2,12 @@
 
 import hier_composer
 
+from agents.a2c import A2C
 from agents.ddpg import DDPG
+from agents.dqn import DQN
 from launch.configs import tasks
 
-AGENTS = {'ddpg': DDPG}
+AGENTS = {'ddpg': DDPG, 'dqn': DQN, 'a2c': A2C}
 
 
 def _agent_class(name):

@@ -37,12 +37,30 @@ def _peek(name, default):
   return default
 
 
+def _check_override_keys(config):
+  """config_flags raises a traceback on an unknown key; say it in one line."""
+  for arg in sys.argv[1:]:
+    if not arg.startswith('--config.'):
+      continue
+    path = arg[len('--config.'):].split('=', 1)[0].split('.')
+    node = config
+    for depth, key in enumerate(path):
+      if not hasattr(node, 'keys') or key not in node:
+        where = '.'.join(['config'] + path[:depth])
+        choices = sorted(node.keys()) if hasattr(node, 'keys') else []
+        sys.exit(f"error: unknown config key --config.{'.'.join(path)}: {where} "
+                 f'has {choices}')
+      node = node[key]
+
+
 def _initial_config():
   task, agent = _peek('task', 'run'), _peek('agent', 'ddpg')
   try:
-    return experiment_config.get_config(task, agent)
+    config = experiment_config.get_config(task, agent)
   except ValueError as e:
     sys.exit(f'error: {e}')
+  _check_override_keys(config)
+  return config
 
 
 flags.DEFINE_enum('task', 'run', list(hier_composer.ALL_TASKS), 'Task to train on.')

@@ -1,0 +1,59 @@
+"""The checkpoint format: atomic, weights-only, checked on load."""
+
+import os
+
+import pytest
+import torch
+
+from agents import checkpoint
+
+ENV = {'observation': {'keys': ['a'], 'shapes': {'a': [3]}},
+       'action': {'kind': 'discrete', 'num_values': 2}}
+
+
+def _payload():
+  return {'agent': 'dqn', 'config': '{}', 'env': ENV,
+          'state': {'w': torch.ones(3)}, 'progress': {'step': 5}}
+
+
+def test_round_trip_with_weights_only(tmp_path):
+  path = tmp_path / 'c.pt'
+  checkpoint.save(path, _payload())
+  assert torch.load(path, weights_only=True)['format'] == checkpoint.FORMAT
+  loaded = checkpoint.load(path, agent='dqn', env=ENV)
+  torch.testing.assert_close(loaded['state']['w'], torch.ones(3))
+  assert os.listdir(tmp_path) == ['c.pt']
+
+
+def test_missing_truncated_and_mismatched_files_name_the_problem(tmp_path):
+  path = tmp_path / 'c.pt'
+  with pytest.raises(checkpoint.CheckpointError, match='no such file'):
+    checkpoint.load(path)
+  checkpoint.save(path, _payload())
+  data = path.read_bytes()
+  (tmp_path / 't.pt').write_bytes(data[: len(data) // 2])
+  with pytest.raises(checkpoint.CheckpointError, match='t.pt: unreadable or truncated'):
+    checkpoint.load(tmp_path / 't.pt')
+  with pytest.raises(checkpoint.CheckpointError, match="holds agent 'dqn', expected 'ddpg'"):
+    checkpoint.load(path, agent='ddpg')
+  other = {'observation': {'keys': ['a'], 'shapes': {'a': [4]}}, 'action': ENV['action']}
+  with pytest.raises(checkpoint.CheckpointError, match='observation spec differs: saved 3'):
+    checkpoint.load(path, env=other)
+
+
+def test_code_in_a_pickle_is_refused(tmp_path):
+  class Evil:
+    def __reduce__(self):
+      return (os.system, ('echo pwned',))
+  torch.save({'format': checkpoint.FORMAT, 'x': Evil()}, tmp_path / 'evil.pt')
+  with pytest.raises(checkpoint.CheckpointError, match='unreadable'):
+    checkpoint.load(tmp_path / 'evil.pt')
+
+
+def test_a_failed_write_keeps_the_previous_checkpoint(tmp_path):
+  path = tmp_path / 'c.pt'
+  checkpoint.save(path, _payload())
+  with pytest.raises(Exception):
+    checkpoint.save(path, {'agent': 'dqn', 'bad': lambda: None})
+  assert checkpoint.load(path)['progress']['step'] == 5
+  assert os.listdir(tmp_path) == ['c.pt']

@@ -1,0 +1,96 @@
+"""DDPG: learns to run, and each exploration mode behaves as specified."""
+
+import numpy as np
+import pytest
+import torch
+
+import hier_composer
+from agents.ddpg import DDPG
+from launch import evaluation
+from launch.configs import ddpg as ddpg_config
+from tests.test_dqn import _train
+
+
+def _agent(env, **overrides):
+  config = ddpg_config.get_config()
+  config.update(overrides)
+  return DDPG(env.observation_spec(), env.action_spec(), config, 0)
+
+
+class _RandomPolicy:
+
+  def __init__(self, seed):
+    self.rng = np.random.RandomState(seed)
+
+  def select_action(self, observation, explore):
+    return self.rng.uniform(-1, 1, size=6)
+
+
+def test_ddpg_learns_to_run_within_a_few_thousand_steps():
+  torch.set_num_threads(1)
+  env = hier_composer.load('run', random_state=0, time_limit=25.0)  # 500 steps
+  agent = _agent(env, random_steps=1_000, learning_starts=1_000)
+  _train(env, agent, 8_000)
+  def mean_return(policy):
+    eval_env = hier_composer.load('run', random_state=100, time_limit=25.0)
+    return np.mean(evaluation.evaluate(eval_env, policy, 3)['returns'])
+  random_return, trained = mean_return(_RandomPolicy(0)), mean_return(agent)
+  # Random actions score about -150 over 500 steps (control cost, no net
+  # progress); +120 over them is 0.25 m/s more forward speed on average.
+  assert random_return < -50
+  assert trained > random_return + 120, (random_return, trained)
+
+
+@pytest.mark.parametrize('exploration', ['param', 'gaussian', 'ou'])
+def test_exploration_modes_explore_and_evaluation_is_deterministic(exploration):
+  env = hier_composer.load('run', random_state=0)
+  agent = _agent(env, exploration=exploration, random_steps=0)
+  obs = env.reset().observation
+  greedy = [agent.select_action(obs, explore=False) for _ in range(3)]
+  np.testing.assert_array_equal(greedy[0], greedy[1])
+  explored = agent.select_action(obs, explore=True)
+  assert not np.allclose(explored, greedy[0])
+  assert np.all(np.abs(explored) <= 1.0)
+
+
+def test_param_noise_adapts_toward_the_target_distance():
+  env = hier_composer.load('run', random_state=0)
+  agent = _agent(env, param_noise_initial_stddev=1.0, param_noise_target_stddev=0.05)
+  obs = torch.randn(256, agent.flatten.size)
+  start = agent.param_noise.stddev
+  for _ in range(20):
+    agent.param_noise.adapt(agent.actor, obs, agent.generator)
+  assert agent.param_noise.stddev == pytest.approx(start / 1.01 ** 20)
+  agent.param_noise.stddev = 1e-6
+  agent.param_noise.adapt(agent.actor, obs, agent.generator)
+  assert agent.param_noise.stddev == pytest.approx(1e-6 * 1.01)
+
+
+def test_param_noise_does_not_perturb_layer_norm_gains():
+  env = hier_composer.load('run', random_state=0)
+  agent = _agent(env)
+  actor, perturbed = agent.actor.state_dict(), agent.param_noise.perturbed_actor.state_dict()
+  for name in actor:
+    norm_layer = isinstance(dict(agent.actor.named_modules())[name.rsplit('.', 1)[0]],
+                            torch.nn.LayerNorm) if '.' in name else False
+    if norm_layer or 'action_' in name:
+      torch.testing.assert_close(actor[name], perturbed[name])
+    else:
+      assert not torch.equal(actor[name], perturbed[name]), name
+
+
+def test_unknown_exploration_is_rejected():
+  env = hier_composer.load('run', random_state=0)
+  with pytest.raises(ValueError, match="exploration='boltzmann'"):
+    _agent(env, exploration='boltzmann')
+
+
+def test_non_finite_loss_stops_with_a_clear_error():
+  env = hier_composer.load('run', random_state=0)
+  agent = _agent(env, random_steps=0, learning_starts=0, batch_size=4)
+  obs = env.reset().observation
+  for _ in range(8):
+    agent.replay.add(agent.flatten(obs), np.zeros(6), np.nan, 1.0, agent.flatten(obs))
+  agent.steps = 8
+  with pytest.raises(FloatingPointError, match='non-finite DDPG loss'):
+    agent.update()

@@ -1,0 +1,37 @@
+"""The replay buffer: ring order, sampling, saving."""
+
+import numpy as np
+import pytest
+
+from agents.replay import ReplayBuffer
+
+
+def test_ring_buffer_overwrites_the_oldest():
+  buffer = ReplayBuffer(3, 2, (1,))
+  for i in range(5):
+    buffer.add(np.full(2, i), [i], i, 1.0, np.full(2, i + 1))
+  assert buffer.size == 3
+  assert sorted(buffer.reward.tolist()) == [2.0, 3.0, 4.0]
+
+
+def test_sample_is_seeded_and_shaped():
+  buffer = ReplayBuffer(10, 2, (1,))
+  for i in range(10):
+    buffer.add(np.full(2, i), [i], i, 1.0, np.full(2, i))
+  a = buffer.sample(4, np.random.RandomState(0))
+  b = buffer.sample(4, np.random.RandomState(0))
+  for x, y in zip(a, b):
+    np.testing.assert_array_equal(x.numpy(), y.numpy())
+  assert a[0].shape == (4, 2) and a[1].shape == (4, 1) and a[2].shape == (4,)
+
+
+def test_state_dict_round_trip_and_mismatch():
+  buffer = ReplayBuffer(10, 2, (1,))
+  for i in range(4):
+    buffer.add(np.full(2, i), [i], i, 0.5, np.full(2, i))
+  clone = ReplayBuffer(10, 2, (1,))
+  clone.load_state_dict(buffer.state_dict())
+  np.testing.assert_array_equal(clone.obs[:4], buffer.obs[:4])
+  assert clone.size == 4 and clone.index == 4
+  with pytest.raises(ValueError, match='capacity 10'):
+    ReplayBuffer(20, 2, (1,)).load_state_dict(buffer.state_dict())
