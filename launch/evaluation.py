@@ -1,6 +1,18 @@
-"""Deterministic-policy evaluation, shared by training and launch/evaluate.py."""
+"""Deterministic-policy evaluation, shared by training, launch/evaluate.py,
+the export of primitives and the sweeps."""
 
+import json
+import os
+
+import ml_collections
 import numpy as np
+import torch
+
+from agents import checkpoint
+from agents.specs import describe_environment
+from hier_composer import render
+from launch import factory
+from launch.configs import tasks
 
 
 def episode_metrics(env):
@@ -12,19 +24,23 @@ def episode_metrics(env):
 
 
 def evaluate(env, agent, episodes, on_step=None):
-  """Runs `episodes` episodes with explore=False; returns per-episode data."""
+  """Runs `episodes` episodes with explore=False; returns per-episode data.
+
+  `on_step(env, episode, t)`, if given, runs after the reset (t=0) and after
+  every step (rendering uses it).
+  """
   returns, lengths, metrics = [], [], []
-  for _ in range(episodes):
+  for episode in range(episodes):
     timestep = env.reset()
     total, length = 0.0, 0
     if on_step:
-      on_step(env)
+      on_step(env, episode, 0)
     while not timestep.last():
       timestep = env.step(agent.select_action(timestep.observation, explore=False))
       total += timestep.reward
       length += 1
       if on_step:
-        on_step(env)
+        on_step(env, episode, length)
     returns.append(total)
     lengths.append(length)
     metrics.append(episode_metrics(env))
@@ -41,4 +57,41 @@ def summarize(result):
     values = np.asarray([m[key] for m in result['metrics']], dtype=float)
     summary[f'{key}_mean'] = float(values.mean())
     summary[f'{key}_std'] = float(values.std())
+  return summary
+
+
+def load_agent(path, task_name=None, task_overrides=None, seed=0):
+  """Rebuilds the agent saved at `path` and its (possibly changed) environment."""
+  payload = checkpoint.load(path)
+  config = ml_collections.ConfigDict(json.loads(payload['config']))
+  if task_name and task_name != config.task.name:
+    config.task = tasks.get_config(task_name)
+  for key, value in (task_overrides or {}).items():
+    if key not in config.task:
+      raise ValueError(f'task {config.task.name!r} has no setting {key!r}')
+    config.task[key] = value
+  env = factory.make_environment(config, seed)
+  checkpoint.check_env(path, payload['env'],
+                       describe_environment(env, factory.observation_keys(config)))
+  agent = factory.make_agent(config, env, seed)
+  agent.load_state_dict(payload['state'])
+  return agent, env, config
+
+
+def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,
+                        gif=None, gif_every=2):
+  torch.set_num_threads(1)
+  agent, env, config = load_agent(path, task_name, task_overrides, seed)
+  frames = []
+
+  def record(env_now, episode, t):
+    if episode == 0 and t % gif_every == 0:
+      frames.append(render.course_frame(env_now))
+
+  result = evaluate(env, agent, episodes, on_step=record if gif else None)
+  if gif:
+    render.save_animation(frames, gif, fps=int(round(1 / (env.control_timestep() * gif_every))))
+  summary = dict(summarize(result), checkpoint=os.fspath(path),
+                 task=config.task.name, layout=config.task.get('layout'),
+                 seed=seed, returns=result['returns'])
   return summary

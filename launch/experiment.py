@@ -80,8 +80,12 @@ class _CsvLog:
       writer.writerow([row.get(c, '') for c in self.columns])
 
 
-def run_experiment(config, workdir, resume=False):
-  """Trains `config.agent` on `config.task`; returns the final evaluation."""
+def run_experiment(config, workdir, resume=False, command=None):
+  """Trains `config.agent` on `config.task`; returns the final evaluation.
+
+  `command`, if given, is the command line that started the run; it is
+  recorded in the workdir (command.txt) for the run's card.
+  """
   validate(config)
   workdir = os.fspath(workdir)
   checkpoint_path = os.path.join(workdir, CHECKPOINT)
@@ -119,6 +123,9 @@ def run_experiment(config, workdir, resume=False):
   os.makedirs(workdir, exist_ok=True)
   with open(os.path.join(workdir, 'config.json'), 'w') as f:
     f.write(config.to_json_best_effort(indent=2))
+  if command and not resume:
+    with open(os.path.join(workdir, 'command.txt'), 'w') as f:
+      f.write(command + '\n')
 
   episodes_log = _CsvLog(os.path.join(workdir, EPISODES_CSV),
                          ['step', 'episode', 'return', 'length', 'steps_per_second',

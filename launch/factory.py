@@ -1,13 +1,18 @@
 """Builds environments and agents from a config: the registry of agents."""
 
+import os
+
 import hier_composer
 
 from agents.a2c import A2C
 from agents.ddpg import DDPG
 from agents.dqn import DQN
+from agents.options import Option
+from agents.options import OptionEnvironment
 from launch.configs import tasks
 
-AGENTS = {'ddpg': DDPG, 'dqn': DQN, 'a2c': A2C}
+AGENTS = {'ddpg': DDPG, 'dqn': DQN, 'a2c': A2C, 'dqn_meta': DQN}
+REPOSITORY_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _agent_class(name):
@@ -31,9 +36,32 @@ def observation_keys(config):
   return None if keys is None else list(keys)
 
 
+def resolve_path(path):
+  """As given if it exists, else relative to the repository root."""
+  if os.path.isabs(path) or os.path.exists(path):
+    return path
+  return os.path.join(REPOSITORY_ROOT, path)
+
+
+def make_options(agent_config, env):
+  """The meta-controller's options, in `option_names` order."""
+  options = []
+  for name in agent_config.option_names:
+    if name not in agent_config.option_paths:
+      raise ValueError(f'config.agent.option_names has {name!r} but '
+                       f'config.agent.option_paths has only {sorted(agent_config.option_paths)}')
+    options.append(Option(name, resolve_path(agent_config.option_paths[name]),
+                          env.observation_spec(), env.action_spec()))
+  return options
+
+
 def make_environment(config, seed):
-  return hier_composer.load(config.task.name, random_state=seed,
-                            **tasks.load_kwargs(config.task))
+  env = hier_composer.load(config.task.name, random_state=seed,
+                           **tasks.load_kwargs(config.task))
+  if config.agent.name == 'dqn_meta':
+    env = OptionEnvironment(env, make_options(config.agent, env),
+                            config.agent.steps_per_option, config.agent.option_discount)
+  return env
 
 
 def make_agent(config, env, seed):

@@ -11,6 +11,7 @@ line naming it, before anything is written.
 """
 
 import os
+import shlex
 import sys
 
 # Runnable as a script from a checkout: the repository root on the path.
@@ -81,7 +82,9 @@ def main(argv):
   try:
     experiment.validate(config)
     hier_composer.load(config.task.name, **experiment_config.tasks.load_kwargs(config.task))
-    summary = experiment.run_experiment(config, workdir, resume=flags.FLAGS.resume)
+    command = ' '.join(['python', 'launch/train.py'] + [shlex.quote(a) for a in sys.argv[1:]])
+    summary = experiment.run_experiment(config, workdir, resume=flags.FLAGS.resume,
+                                        command=command)
   except (ValueError, FloatingPointError) as e:
     sys.exit(f'error: {e}')
   logging.info('done: %s', {k: v for k, v in summary.items() if k != 'returns'})

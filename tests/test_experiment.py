@@ -68,7 +68,7 @@ def test_outputs_and_refusal_to_overwrite(tmp_path):
   process = _train(workdir, '--config.total_steps=300')
   _, err = process.communicate(timeout=300)
   assert process.returncode == 0, err
-  assert sorted(os.listdir(workdir)) == ['checkpoint.pt', 'config.json', 'episodes.csv',
+  assert sorted(os.listdir(workdir)) == ['checkpoint.pt', 'command.txt', 'config.json', 'episodes.csv',
                                          'eval.csv', 'result.json']
   with open(workdir / 'episodes.csv') as f:
     rows = list(csv.DictReader(f))

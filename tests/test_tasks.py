@@ -191,3 +191,17 @@ def test_distance_metric_is_progress_since_reset():
     env.step(np.ones(6) * 0.3)
   assert env.task.episode_metrics(env.physics)['distance'] == pytest.approx(
       env.physics.data.qpos[0] - start)
+
+
+def test_gait_metrics():
+  env = hier_composer.load('run', random_state=0, reset_noise_scale=0.0)
+  env.reset()
+  env.physics.bind(env.task.walker.root_joints[1]).qpos = 1.0  # dropped from 1.7 m
+  env.physics.forward()
+  for _ in range(20):
+    env.step(np.zeros(6))
+  metrics = env.task.episode_metrics(env.physics)
+  assert 0.1 < metrics['airborne_fraction'] < 1.0   # fell, then landed
+  assert metrics["peak_height"] > 1.6
+  assert metrics['upright_fraction'] == 1.0
+  assert metrics["mean_speed"] == pytest.approx(metrics["distance"] / 1.0)

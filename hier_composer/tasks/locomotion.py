@@ -84,6 +84,8 @@ class Locomotion(composer.Task):
     physics.forward()  # derived quantities (xpos, xipos) for what follows
     self._x_start = self._x_before = self.torso_x(physics)
     self._reward = 0.0
+    self._gait = {'steps': 0, 'upright': 0, 'airborne': 0,
+                  'peak_height': float(self._walker.torso_height(physics))}
 
   def torso_x(self, physics):
     return float(self._walker.root_qpos(physics)[0])
@@ -97,6 +99,12 @@ class Locomotion(composer.Task):
     self._x_before = self.torso_x(physics)
 
   def after_step(self, physics, random_state):
+    gait = self._gait
+    gait['steps'] += 1
+    gait['upright'] += not self._walker.is_upside_down(physics)
+    gait['airborne'] += physics.data.ncon == 0  # touching nothing at all
+    gait['peak_height'] = max(gait['peak_height'],
+                              float(self._walker.torso_height(physics)))
     self._reward_terms = self.reward_terms(physics)
     w = self._weights
     t = self._reward_terms
@@ -121,6 +129,18 @@ class Locomotion(composer.Task):
     return self._reward
 
   def episode_metrics(self, physics):
-    """Per-episode figures beside the return; read at the episode's end."""
-    return {'distance': self.torso_x(physics) - self._x_start,
-            'upside_down': bool(self._walker.is_upside_down(physics))}
+    """Per-episode figures beside the return; read at the episode's end.
+
+    distance: forward progress of the torso; mean_speed: distance per second;
+    upside_down: at the end; upright_fraction, airborne_fraction (no contact
+    at all): over the control steps; peak_height: of the torso.
+    """
+    gait = self._gait
+    steps = max(gait['steps'], 1)
+    distance = self.torso_x(physics) - self._x_start
+    return {'distance': distance,
+            'mean_speed': distance / (steps * self.control_timestep),
+            'upside_down': bool(self._walker.is_upside_down(physics)),
+            'upright_fraction': gait['upright'] / steps,
+            'airborne_fraction': gait['airborne'] / steps,
+            'peak_height': gait['peak_height']}

@@ -6,7 +6,7 @@ import ml_collections
 
 from launch.configs import tasks
 
-AGENT_CONFIGS = ('ddpg', 'dqn', 'a2c')
+AGENT_CONFIGS = ('ddpg', 'dqn', 'a2c', 'dqn_meta')
 
 
 def get_config(task_name='run', agent_name='ddpg'):

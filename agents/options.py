@@ -1,0 +1,144 @@
+"""The option layer: trained low-level policies as discrete meta actions.
+
+An `Option` is a frozen policy loaded from a checkpoint of this project,
+with the observation mapping it was trained on (its checkpoint names the
+observation keys and shapes; the environment it now runs in may offer
+more, e.g. the obstacle distance, which the option never sees).
+
+`OptionEnvironment` wraps a `dm_env` and a list of options into a `dm_env`
+with a `DiscreteArray(len(options))` action spec: one meta step runs the
+chosen option for `steps_per_option` low-level steps (N=10 in the report),
+sums the rewards (discounted by `option_discount` within the option, 1.0 by
+default) and stops early when the episode ends. Its observation is the
+wrapped environment's full observation: the meta-controller's.
+"""
+
+import json
+
+import dm_env
+from dm_env import specs
+import ml_collections
+import numpy as np
+import torch
+
+from agents import checkpoint
+from agents.networks import Actor
+from agents.specs import ObservationFlattener
+
+
+def _ddpg_policy(payload):
+  config = ml_collections.ConfigDict(json.loads(payload['config'])).agent
+  description = payload['env']
+  obs_size = sum(int(np.prod(s)) for s in description['observation']['shapes'].values())
+  action = description['action']
+  actor = Actor(obs_size, len(action['minimum']), tuple(config.hidden_sizes),
+                config.layer_norm, action['minimum'], action['maximum'])
+  actor.load_state_dict(payload['state']['actor'])
+  return actor
+
+
+POLICY_LOADERS = {'ddpg': _ddpg_policy}
+
+
+class Option:
+  """A frozen low-level policy and the observation entries it reads."""
+
+  def __init__(self, name, path, observation_spec, action_spec):
+    payload = checkpoint.load(path)
+    if payload['agent'] not in POLICY_LOADERS:
+      raise checkpoint.CheckpointError(
+          f"option {name!r}: checkpoint {path} holds a {payload['agent']!r} agent; "
+          f'options need one of {sorted(POLICY_LOADERS)}')
+    saved = payload['env']
+    for key, shape in saved['observation']['shapes'].items():
+      if key not in observation_spec or list(observation_spec[key].shape) != shape:
+        offered = (list(observation_spec[key].shape) if key in observation_spec
+                   else 'nothing')
+        raise checkpoint.CheckpointError(
+            f'option {name!r}: checkpoint {path} reads observation {key!r} of shape '
+            f'{shape}; the environment offers {offered}')
+    if saved['action']['shape'] != list(action_spec.shape):
+      raise checkpoint.CheckpointError(
+          f"option {name!r}: checkpoint {path} acts with shape {saved['action']['shape']}; "
+          f'the environment expects {list(action_spec.shape)}')
+    self.name = name
+    self.path = str(path)
+    self.policy = POLICY_LOADERS[payload['agent']](payload).eval().requires_grad_(False)
+    self.flatten = ObservationFlattener(observation_spec, saved['observation']['keys'])
+
+  @torch.inference_mode()
+  def act(self, observation):
+    return self.policy(torch.from_numpy(self.flatten(observation))).numpy()
+
+
+class OptionEnvironment(dm_env.Environment):
+  """Runs one option per meta step; see the module docstring."""
+
+  def __init__(self, environment, options, steps_per_option=10, option_discount=1.0):
+    if not options:
+      raise ValueError('OptionEnvironment needs at least one option')
+    if steps_per_option < 1:
+      raise ValueError(f'steps_per_option={steps_per_option}: expected >= 1')
+    self._env = environment
+    self._options = list(options)
+    self._steps_per_option = int(steps_per_option)
+    self._option_discount = float(option_discount)
+    self._timestep = None
+    self.low_level_steps = 0
+
+  @property
+  def options(self):
+    return tuple(self._options)
+
+  @property
+  def environment(self):
+    return self._env
+
+  # The wrapped Composer environment's task and physics, for episode
+  # metrics and rendering.
+  @property
+  def task(self):
+    return self._env.task
+
+  @property
+  def physics(self):
+    return self._env.physics
+
+  @property
+  def random_state(self):
+    return self._env.random_state
+
+  def control_timestep(self):
+    return self._env.control_timestep() * self._steps_per_option
+
+  def reset(self):
+    self._timestep = self._env.reset()
+    return dm_env.restart(self._timestep.observation)
+
+  def step(self, action):
+    if self._timestep is None or self._timestep.last():
+      return self.reset()
+    option = self._options[int(action)]
+    total, scale, discount = 0.0, 1.0, 1.0
+    for _ in range(self._steps_per_option):
+      self._timestep = self._env.step(option.act(self._timestep.observation))
+      self.low_level_steps += 1
+      total += scale * self._timestep.reward
+      discount *= self._timestep.discount
+      scale *= self._option_discount * self._timestep.discount
+      if self._timestep.last():
+        break
+    step_type = dm_env.StepType.LAST if self._timestep.last() else dm_env.StepType.MID
+    return dm_env.TimeStep(step_type, total, discount, self._timestep.observation)
+
+  def observation_spec(self):
+    return self._env.observation_spec()
+
+  def action_spec(self):
+    return specs.DiscreteArray(len(self._options), name='option')
+
+  def reward_spec(self):
+    return self._env.reward_spec()
+
+  def discount_spec(self):
+    return self._env.discount_spec()

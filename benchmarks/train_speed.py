@@ -1,0 +1,137 @@
+"""DDPG training throughput: this project against stable-baselines3.
+
+Both train on this project's `run` task (0.05 s control step) with one
+gradient update per env step, batch 256, 256x256 actor and critic, the same
+torch and thread count; repeats alternate between the two so machine noise
+hits both alike. Steps/s are measured after `--warmup` steps (the random
+phase before learning), over `--steps` learning steps.
+
+stable-baselines3 is not a project dependency: `--setup` makes a virtual
+environment of its own (benchmarks/.venv-sb3) with SB3 and this project.
+
+    python benchmarks/train_speed.py --setup         # once, about a minute
+    python benchmarks/train_speed.py --repeats 3 --threads 2
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import textwrap
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+VENV = os.path.join(ROOT, 'benchmarks', '.venv-sb3')
+PYTHON = os.path.join(VENV, 'bin', 'python')
+
+_COMMON = textwrap.dedent('''
+    import json, sys, time
+    import numpy as np, torch
+    import hier_composer
+    warmup, steps, threads = (int(a) for a in sys.argv[1:4])
+    torch.set_num_threads(threads)
+    env = hier_composer.load('run', random_state=0)
+''')
+
+OURS = _COMMON + textwrap.dedent('''
+    from agents.core import Transition
+    from agents.ddpg import DDPG
+    from launch.configs import ddpg as ddpg_config
+    config = ddpg_config.get_config()
+    config.update(random_steps=warmup, learning_starts=warmup, batch_size=256,
+                  hidden_sizes=(256, 256), updates_per_step=1)
+    agent = DDPG(env.observation_spec(), env.action_spec(), config, 0)
+    ts = env.reset()
+    for i in range(warmup + steps):
+        if i == warmup:
+            start = time.perf_counter()
+        action = agent.select_action(ts.observation, explore=True)
+        nxt = env.step(action)
+        agent.observe(Transition(ts.observation, action, nxt.reward, nxt.discount,
+                                 nxt.observation, nxt.last()))
+        agent.update()
+        ts = env.reset() if nxt.last() else nxt
+    print(json.dumps({'steps_per_second': steps / (time.perf_counter() - start)}))
+''')
+
+SB3 = _COMMON + textwrap.dedent('''
+    import gymnasium as gym
+    from stable_baselines3 import DDPG
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.noise import NormalActionNoise
+    from agents.specs import ObservationFlattener
+
+    class GymRun(gym.Env):
+        """The same dm_env task, flattened the same way."""
+        def __init__(self, env):
+            self.env = env
+            self.flatten = ObservationFlattener(env.observation_spec())
+            self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.flatten.size,), np.float32)
+            self.action_space = gym.spaces.Box(-1.0, 1.0, (6,), np.float32)
+        def reset(self, seed=None, options=None):
+            return self.flatten(self.env.reset().observation), {}
+        def step(self, action):
+            ts = self.env.step(action)
+            return self.flatten(ts.observation), ts.reward, False, ts.last(), {}
+
+    class Clock(BaseCallback):
+        def _on_step(self):
+            if self.num_timesteps == warmup:
+                self.start = time.perf_counter()
+            return True
+
+    model = DDPG('MlpPolicy', GymRun(env), learning_rate=3e-4, buffer_size=1_000_000,
+                 learning_starts=warmup, batch_size=256, tau=0.005, gamma=0.99,
+                 train_freq=1, gradient_steps=1,
+                 action_noise=NormalActionNoise(np.zeros(6), 0.1 * np.ones(6)),
+                 policy_kwargs=dict(net_arch=[256, 256]), seed=0, device='cpu')
+    clock = Clock()
+    model.learn(total_timesteps=warmup + steps, callback=clock)
+    print(json.dumps({'steps_per_second': steps / (time.perf_counter() - clock.start)}))
+''')
+
+
+def setup():
+  subprocess.run([sys.executable, '-m', 'venv', VENV], check=True)
+  pip = [PYTHON, '-m', 'pip', 'install', '-q']
+  subprocess.run(pip + ['-r', os.path.join(ROOT, 'requirements.txt')], check=True)
+  subprocess.run(pip + ['stable-baselines3', 'gymnasium'], check=True)
+  subprocess.run(pip + ['-e', ROOT], check=True)
+
+
+def _run(code, args):
+  env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
+  out = subprocess.run([PYTHON, '-c', code, str(args.warmup), str(args.steps),
+                        str(args.threads)], cwd=ROOT, env=env, check=True,
+                       capture_output=True, text=True).stdout
+  return json.loads(out.strip().splitlines()[-1])['steps_per_second']
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--setup', action='store_true')
+  parser.add_argument('--repeats', type=int, default=3)
+  parser.add_argument('--warmup', type=int, default=1000)
+  parser.add_argument('--steps', type=int, default=2000)
+  parser.add_argument('--threads', type=int, default=2)
+  args = parser.parse_args()
+  if args.setup:
+    setup()
+  if not os.path.exists(PYTHON):
+    sys.exit(f'error: {VENV} is missing: run with --setup first')
+  rates = {'hier-composer DDPG': [], 'stable-baselines3 DDPG': []}
+  for _ in range(args.repeats):
+    rates['hier-composer DDPG'].append(_run(OURS, args))
+    rates['stable-baselines3 DDPG'].append(_run(SB3, args))
+  median = {k: statistics.median(v) for k, v in rates.items()}
+  for name, values in rates.items():
+    print(f'{name:24s} {median[name]:7.1f} env steps/s  (runs: '
+          f'{", ".join(f"{v:.1f}" for v in values)})')
+  print(f'ratio: {median["hier-composer DDPG"] / median["stable-baselines3 DDPG"]:.2f}x '
+        f'({args.threads} torch threads, {args.steps} learning steps after '
+        f'{args.warmup} warm-up steps, median of {args.repeats})')
+
+
+if __name__ == '__main__':
+  main()

@@ -1,0 +1,40 @@
+"""The meta-controller: DQN over the shipped locomotion primitives.
+
+Each action runs one option (a frozen low-level policy) for
+`steps_per_option` control steps; `total_steps` counts meta steps (one
+meta step = 10 env steps by default). Relative checkpoint paths are taken
+from the repository root when they do not exist from the working directory.
+"""
+
+import ml_collections
+
+from launch.configs import dqn
+
+
+def get_config():
+  config = dqn.get_config()
+  config.update(dict(
+      name='dqn_meta',
+      hidden_sizes=(256, 256),
+      lr=5e-4,
+      gamma=0.99,                 # per meta step (0.5 s of simulated time)
+      batch_size=128,
+      replay_capacity=100_000,
+      learning_starts=500,
+      target_update_every=250,
+      epsilon_decay_steps=5_000,
+  ))
+  config.option_names = ('run', 'jump_high', 'jump_far')
+  config.option_paths = ml_collections.ConfigDict({
+      'run': 'checkpoints/run.pt',
+      'jump_high': 'checkpoints/jump_high.pt',
+      'jump_far': 'checkpoints/jump_far.pt',
+  })
+  config.steps_per_option = 10
+  config.option_discount = 1.0      # sum the low-level rewards within an option
+  return config
+
+
+def experiment_overrides():
+  return dict(total_steps=20_000, eval_every=2_000, eval_episodes=5,
+              checkpoint_every=2_000, log_every=1_000)

@@ -1,0 +1,91 @@
+r"""Learning curves to PNG: evaluation return vs env steps, mean and spread
+over the seeds of each group of runs.
+
+    python launch/plot.py --out=docs/run_curve.png runs/run_ddpg_s*
+    python launch/plot.py --out=curves.png --group=ddpg:runs/obst_ddpg_s* \
+        --group=hier:runs/obst_meta_s*
+
+Each run folder contributes its eval.csv (or, with --train, episodes.csv).
+"""
+
+import argparse
+import csv
+import glob
+import os
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
+import numpy as np
+
+
+def read_curve(run_dir, train=False):
+  """(steps, returns) of one run."""
+  name, column = ('episodes.csv', 'return') if train else ('eval.csv', 'return_mean')
+  path = os.path.join(run_dir, name)
+  if not os.path.exists(path):
+    raise ValueError(f'{path}: no such file (is {run_dir} a run folder?)')
+  with open(path, newline='') as f:
+    rows = list(csv.DictReader(f))
+  return (np.array([float(r['step']) for r in rows]),
+          np.array([float(r[column]) for r in rows]))
+
+
+def group_curve(run_dirs, train=False, points=100):
+  """Seeds interpolated onto one step grid: (grid, mean, low, high)."""
+  curves = [read_curve(d, train) for d in run_dirs]
+  end = min(c[0][-1] for c in curves)
+  start = max(c[0][0] for c in curves)
+  grid = np.linspace(start, end, points)
+  values = np.stack([np.interp(grid, s, r) for s, r in curves])
+  return grid, values.mean(0), values.min(0), values.max(0)
+
+
+def plot(groups, out, train=False, title=None):
+  fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
+  for label, run_dirs in groups.items():
+    grid, mean, low, high = group_curve(run_dirs, train)
+    ax.plot(grid, mean, label=f'{label} ({len(run_dirs)} seeds)')
+    if len(run_dirs) > 1:
+      ax.fill_between(grid, low, high, alpha=0.25)
+  ax.set_xlabel('environment steps')
+  ax.set_ylabel('training episode return' if train else 'evaluation return')
+  if title:
+    ax.set_title(title)
+  ax.grid(alpha=0.3)
+  ax.legend()
+  fig.tight_layout()
+  os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+  fig.savefig(out)
+  plt.close(fig)
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('runs', nargs='*', help='run folders of one group')
+  parser.add_argument('--group', action='append', default=[],
+                      help='LABEL:GLOB, repeatable')
+  parser.add_argument('--out', required=True)
+  parser.add_argument('--train', action='store_true', help='plot training episodes')
+  parser.add_argument('--title')
+  args = parser.parse_args()
+  groups = {}
+  if args.runs:
+    groups['runs'] = sorted(args.runs)
+  for spec in args.group:
+    label, _, pattern = spec.partition(':')
+    matches = sorted(glob.glob(pattern))
+    if not matches:
+      parser.error(f'--group {spec!r}: no run folder matches {pattern!r}')
+    groups[label] = matches
+  if not groups:
+    parser.error('no runs given')
+  try:
+    plot(groups, args.out, args.train, args.title)
+  except ValueError as e:
+    parser.exit(2, f'error: {e}\n')
+  print(f'wrote {args.out}')
+
+
+if __name__ == '__main__':
+  main()
