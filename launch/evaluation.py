@@ -70,6 +70,9 @@ def load_agent(path, task_name=None, task_overrides=None, seed=0):
     if key not in config.task:
       raise ValueError(f'task {config.task.name!r} has no setting {key!r}')
     config.task[key] = value
+  # The agent reads the observation entries it was trained on, whatever else
+  # the (possibly other) task offers: a flat-ground policy runs the course.
+  config.agent.observation_keys = tuple(payload['env']['observation']['keys'])
   env = factory.make_environment(config, seed)
   checkpoint.check_env(path, payload['env'],
                        describe_environment(env, factory.observation_keys(config)))
