@@ -1,0 +1,118 @@
+"""The option layer: checkpoints as discrete meta actions."""
+
+import functools
+import tempfile
+import unittest
+
+from dm_env import specs
+from dm_env import test_utils
+import numpy as np
+import pytest
+
+import hier_composer
+from agents import checkpoint
+from agents.options import Option
+from agents.options import OptionEnvironment
+from launch import experiment
+from agents.dqn import DQN
+from launch.configs import dqn as dqn_config
+from tests.conftest import tiny_config
+from tests.toy_envs import Chain
+
+
+def _options(run_dir, env, count=2):
+  path = run_dir / 'checkpoint.pt'
+  return [Option(f'o{i}', path, env.observation_spec(), env.action_spec())
+          for i in range(count)]
+
+
+def test_meta_step_runs_the_option_for_n_steps_and_sums_rewards(tiny_ddpg_run):
+  env = hier_composer.load('obstacles', random_state=0, time_limit=2.0)  # 40 steps
+  twin = hier_composer.load('obstacles', random_state=0, time_limit=2.0)
+  options = _options(tiny_ddpg_run, env)
+  meta = OptionEnvironment(env, options, steps_per_option=10)
+  assert meta.action_spec() == specs.DiscreteArray(2, name='option')
+  assert 'obstacle_distance' in meta.observation_spec()
+  ts = meta.reset()
+  twin_ts = twin.reset()
+  for _ in range(4):
+    ts = meta.step(1)
+    expected = 0.0
+    for _ in range(10):
+      twin_ts = twin.step(options[1].act(twin_ts.observation))
+      expected += twin_ts.reward
+    assert ts.reward == pytest.approx(expected, rel=1e-12)
+    np.testing.assert_array_equal(ts.observation['walker/joints_pos'],
+                                  twin_ts.observation['walker/joints_pos'])
+  assert ts.last() and meta.low_level_steps == 40
+
+
+def test_meta_episode_stops_early_at_the_time_limit(tiny_ddpg_run):
+  env = hier_composer.load('run', random_state=0, time_limit=1.25)  # 25 steps
+  meta = OptionEnvironment(env, _options(tiny_ddpg_run, env), steps_per_option=10)
+  meta.reset()
+  steps = [meta.step(0) for _ in range(3)]
+  assert [s.last() for s in steps] == [False, False, True]
+  assert meta.low_level_steps == 25 and steps[-1].discount == 1.0
+
+
+def test_option_discount_weights_later_rewards(tiny_ddpg_run):
+  rewards = []
+  for discount in (1.0, 0.5):
+    env = hier_composer.load('run', random_state=0)
+    meta = OptionEnvironment(env, _options(tiny_ddpg_run, env, 1), 2, discount)
+    meta.reset()
+    rewards.append(meta.step(0).reward)
+  env = hier_composer.load('run', random_state=0)
+  option = _options(tiny_ddpg_run, env, 1)[0]
+  ts = env.reset()
+  r = []
+  for _ in range(2):
+    ts = env.step(option.act(ts.observation))
+    r.append(ts.reward)
+  assert rewards == pytest.approx([r[0] + r[1], r[0] + 0.5 * r[1]])
+
+
+def test_incompatible_and_missing_checkpoints_fail_at_construction(tmp_path, tiny_ddpg_run):
+  course_run = tmp_path / 'course'
+  experiment.run_experiment(tiny_config('obstacles', steps=100), course_run)
+  flat = hier_composer.load('run', random_state=0)
+  with pytest.raises(checkpoint.CheckpointError,
+                     match="reads observation 'obstacle_distance' of shape \\[1\\]; the "
+                           'environment offers nothing'):
+    Option('course', course_run / 'checkpoint.pt', flat.observation_spec(), flat.action_spec())
+  with pytest.raises(checkpoint.CheckpointError, match='missing.pt: no such file'):
+    Option('x', tmp_path / 'missing.pt', flat.observation_spec(), flat.action_spec())
+  dqn_run = tmp_path / 'dqn'
+  chain = Chain()
+  agent = DQN(chain.observation_spec(), chain.action_spec(), dqn_config.get_config(), 0)
+  checkpoint.save(dqn_run / 'c.pt', {'agent': 'dqn', 'config': '{}', 'env': {},
+                                     'state': agent.state_dict(include_replay=False),
+                                     'progress': {}})
+  with pytest.raises(checkpoint.CheckpointError, match="holds a 'dqn' agent"):
+    Option('q', dqn_run / 'c.pt', flat.observation_spec(), flat.action_spec())
+
+
+def test_option_inference_does_not_track_gradients(tiny_ddpg_run):
+  env = hier_composer.load('run', random_state=0)
+  option = _options(tiny_ddpg_run, env, 1)[0]
+  action = option.act(env.reset().observation)
+  assert action.shape == (6,) and action.dtype == np.float32
+  assert not any(p.requires_grad for p in option.policy.parameters())
+
+
+@functools.lru_cache(maxsize=None)
+def _tiny_policy_dir():
+  """pytest fixtures do not reach unittest classes: one tiny run, made once."""
+  workdir = tempfile.mkdtemp(prefix='hier_composer_option_')
+  experiment.run_experiment(tiny_config(steps=100), workdir)
+  return workdir
+
+
+class OptionEnvironmentConformance(test_utils.EnvironmentTestMixin, unittest.TestCase):
+
+  def make_object_under_test(self):
+    workdir = _tiny_policy_dir()
+    env = hier_composer.load('obstacles', random_state=0, time_limit=1.0)
+    option = Option('o', f'{workdir}/checkpoint.pt', env.observation_spec(), env.action_spec())
+    return OptionEnvironment(env, [option, option], steps_per_option=5)
