@@ -14,6 +14,7 @@ Workdir layout:
     checkpoint.pt         the latest checkpoint (agents/checkpoint.py)
     episodes.csv          step, episode, return, length, steps/s, wall time
     eval.csv              step, mean/std return and the task's metrics
+    tensorboard/          the same curves as TensorBoard events (if installed)
     result.json           final evaluation (written when the run completes)
 """
 
@@ -63,6 +64,15 @@ def _truncate_csv(path, max_step):
   with open(tmp, 'w', newline='') as f:
     csv.writer(f).writerows(kept)
   os.replace(tmp, path)
+
+
+def _tensorboard_writer(workdir):
+  """TensorBoard events beside the CSVs, where tensorboard is installed."""
+  try:
+    from torch.utils.tensorboard import SummaryWriter  # pylint: disable=g-import-not-at-top
+  except ImportError:
+    return None
+  return SummaryWriter(os.path.join(workdir, 'tensorboard'))
 
 
 class _CsvLog:
@@ -131,6 +141,7 @@ def run_experiment(config, workdir, resume=False, command=None):
                          ['step', 'episode', 'return', 'length', 'steps_per_second',
                           'wall_time'])
   eval_log = None
+  tensorboard = _tensorboard_writer(workdir)
 
   def save_checkpoint():
     state = dict(progress, env_rng=checkpoint.numpy_rng_state(env.random_state),
@@ -148,6 +159,10 @@ def run_experiment(config, workdir, resume=False, command=None):
       eval_log = _CsvLog(os.path.join(workdir, EVAL_CSV), list(row))
     eval_log.write(row)
     progress['last_eval'] = row
+    if tensorboard:
+      for key, value in row.items():
+        if key != 'step':
+          tensorboard.add_scalar(f'eval/{key}', value, progress['step'])
     logging.info('eval at step %d: return %.1f +- %.1f', progress['step'],
                  row['return_mean'], row['return_std'])
     return result
@@ -185,6 +200,8 @@ def run_experiment(config, workdir, resume=False, command=None):
         'return': round(episode_return, 4), 'length': episode_length,
         'steps_per_second': round(progress['step'] / max(progress['wall_time'], 1e-9), 1),
         'wall_time': round(progress['wall_time'], 2)})
+    if tensorboard:
+      tensorboard.add_scalar('train/episode_return', episode_return, progress['step'])
     if progress['step'] >= total:
       break  # the final evaluation and checkpoint follow the loop
     if progress['step'] >= progress['next_eval']:
@@ -202,6 +219,8 @@ def run_experiment(config, workdir, resume=False, command=None):
   summary = dict(evaluation.summarize(result), steps=progress['step'],
                  train_episodes=progress['episode'], wall_time=progress['wall_time'],
                  returns=result['returns'])
+  if tensorboard:
+    tensorboard.close()
   tmp = f'{result_path}.tmp'
   with open(tmp, 'w') as f:
     json.dump(summary, f, indent=2)
