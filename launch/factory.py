@@ -44,15 +44,12 @@ def resolve_path(path):
 
 
 def make_options(agent_config, env):
-  """The meta-controller's options, in `option_names` order."""
-  options = []
-  for name in agent_config.option_names:
-    if name not in agent_config.option_paths:
-      raise ValueError(f'config.agent.option_names has {name!r} but '
-                       f'config.agent.option_paths has only {sorted(agent_config.option_paths)}')
-    options.append(Option(name, resolve_path(agent_config.option_paths[name]),
-                          env.observation_spec(), env.action_spec()))
-  return options
+  """The meta-controller's options, in `option_paths` order."""
+  if not agent_config.option_paths:
+    raise ValueError('config.agent.option_paths is empty: expected checkpoint paths')
+  return [Option(os.path.splitext(os.path.basename(path))[0], resolve_path(path),
+                 env.observation_spec(), env.action_spec())
+          for path in agent_config.option_paths]
 
 
 def make_environment(config, seed):

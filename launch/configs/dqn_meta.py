@@ -6,8 +6,6 @@ meta step = 10 env steps by default). Relative checkpoint paths are taken
 from the repository root when they do not exist from the working directory.
 """
 
-import ml_collections
-
 from launch.configs import dqn
 
 
@@ -24,12 +22,10 @@ def get_config():
       target_update_every=250,
       epsilon_decay_steps=5_000,
   ))
-  config.option_names = ('run', 'jump_high', 'jump_far')
-  config.option_paths = ml_collections.ConfigDict({
-      'run': 'checkpoints/run.pt',
-      'jump_high': 'checkpoints/jump_high.pt',
-      'jump_far': 'checkpoints/jump_far.pt',
-  })
+  # One option per checkpoint, named by its file name; meta action i runs
+  # option i.
+  config.option_paths = ('checkpoints/run.pt', 'checkpoints/jump_high.pt',
+                         'checkpoints/jump_far.pt')
   config.steps_per_option = 10
   config.option_discount = 1.0      # sum the low-level rewards within an option
   return config
