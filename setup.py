@@ -11,7 +11,6 @@ setuptools.setup(
     long_description_content_type='text/markdown',
     python_requires='>=3.10',
     packages=setuptools.find_packages(include=['hier_composer*', 'agents*', 'launch*']),
-    package_data={'launch': ['configs/*.py', 'sweeps/*.py']},
     install_requires=[
         'dm-control>=1.0.20,<2',
         'mujoco>=3.1,<5',
@@ -23,7 +22,8 @@ setuptools.setup(
         'pillow>=9',
     ],
     extras_require={
-        'test': ['pytest>=7'],
-        'sweep': ['ray[default]>=2.9'],
+        'test': ['pytest>=7', 'matplotlib>=3.7'],
+        'plot': ['matplotlib>=3.7'],
+        'sweep': ['ray>=2.9', 'matplotlib>=3.7'],
     },
 )

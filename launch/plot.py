@@ -31,13 +31,18 @@ def read_curve(run_dir, train=False):
           np.array([float(r[column]) for r in rows]))
 
 
-def group_curve(run_dirs, train=False, points=100):
-  """Seeds interpolated onto one step grid: (grid, mean, low, high)."""
+def seed_curves(run_dirs, train=False, points=100):
+  """Seeds interpolated onto one step grid: (grid, values of shape (seeds, points))."""
   curves = [read_curve(d, train) for d in run_dirs]
   end = min(c[0][-1] for c in curves)
   start = max(c[0][0] for c in curves)
   grid = np.linspace(start, end, points)
-  values = np.stack([np.interp(grid, s, r) for s, r in curves])
+  return grid, np.stack([np.interp(grid, s, r) for s, r in curves])
+
+
+def group_curve(run_dirs, train=False, points=100):
+  """(grid, mean, min, max) over seeds."""
+  grid, values = seed_curves(run_dirs, train, points)
   return grid, values.mean(0), values.min(0), values.max(0)
 
 

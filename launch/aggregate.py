@@ -1,0 +1,130 @@
+r"""Collects a sweep's evaluations into tables and learning curves.
+
+    python launch/aggregate.py --dir=runs/table1 --out=docs/table1
+
+Writes <out>.md (per method and evaluation layout: episode mean and std as
+in the report, the interquartile mean of the runs' mean returns with a 95%
+stratified-bootstrap confidence interval, the task's metrics, and the
+probability of improvement between methods) and <out>_curves.png
+(evaluation return vs env steps, mean over seeds with a 95% bootstrap band).
+
+A method is an agent and the layout it was trained on; the evaluation
+layouts are the run's own (result.json) and its eval_<layout>.json files.
+"""
+
+import argparse
+import collections
+import glob
+import json
+import os
+
+import numpy as np
+
+from launch import stats
+
+METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
+           'upside_down_mean')
+
+
+def collect(sweep_dir):
+  """{(method, eval layout): [run summaries]} from a sweep folder."""
+  groups = collections.defaultdict(list)
+  for spec_path in sorted(glob.glob(os.path.join(sweep_dir, '*', 'run.json'))):
+    run_dir = os.path.dirname(spec_path)
+    with open(spec_path) as f:
+      spec = json.load(f)
+    method = f"{spec['agent']} (trained on {spec['layout']})" if spec['layout'] else spec['agent']
+    for path in sorted(glob.glob(os.path.join(run_dir, 'eval_*.json'))):
+      layout = os.path.basename(path)[len('eval_'):-len('.json')]
+      with open(path) as f:
+        groups[(method, layout)].append(dict(json.load(f), run=run_dir))
+  if not groups:
+    raise ValueError(f'{sweep_dir}: no finished runs with eval_<layout>.json files')
+  return groups
+
+
+def summarize_group(runs):
+  returns = np.concatenate([r['returns'] for r in runs])
+  per_run = np.array([np.mean(r['returns']) for r in runs])
+  row = {'runs': len(runs), 'episodes': int(returns.size),
+         'return_mean': float(returns.mean()), 'return_std': float(returns.std()),
+         'iqm': stats.iqm(per_run), 'iqm_ci': stats.stratified_bootstrap_ci(per_run),
+         'per_run': per_run.tolist()}
+  for key in METRICS:
+    if key in runs[0]:
+      row[key] = float(np.mean([r[key] for r in runs]))
+  return row
+
+
+def table(groups):
+  rows = {key: summarize_group(runs) for key, runs in groups.items()}
+  lines = ['| method | eval layout | runs | episodes | return mean +- std (episodes) | '
+           'IQM of run means [95% CI] | distance | blocks cleared | stuck | upside down |',
+           '|---|---|---|---|---|---|---|---|---|---|']
+  for (method, layout), r in sorted(rows.items()):
+    lines.append(
+        f"| {method} | {layout} | {r['runs']} | {r['episodes']} | "
+        f"{r['return_mean']:.1f} +- {r['return_std']:.1f} | "
+        f"{r['iqm']:.1f} [{r['iqm_ci'][0]:.1f}, {r['iqm_ci'][1]:.1f}] | "
+        f"{r.get('distance_mean', float('nan')):.1f} | "
+        f"{r.get('blocks_cleared_mean', float('nan')):.1f} | "
+        f"{r.get('stuck_on_block_mean', float('nan')):.2f} | "
+        f"{r.get('upside_down_mean', float('nan')):.2f} |")
+  lines += ['', '| eval layout | P(A > B) | A | B | 95% CI |', '|---|---|---|---|---|']
+  layouts = sorted({layout for _, layout in rows})
+  for layout in layouts:
+    methods = sorted(m for m, l in rows if l == layout)
+    for a in methods:
+      for b in methods:
+        if a < b:
+          x, y = rows[(a, layout)]['per_run'], rows[(b, layout)]['per_run']
+          low, high = stats.probability_of_improvement_ci(x, y)
+          lines.append(f'| {layout} | {stats.probability_of_improvement(x, y):.2f} | '
+                       f'{a} | {b} | [{low:.2f}, {high:.2f}] |')
+  return '\n'.join(lines) + '\n', rows
+
+
+def curves(groups, out):
+  import matplotlib  # pylint: disable=g-import-not-at-top
+  matplotlib.use('Agg')
+  import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
+  from launch import plot  # pylint: disable=g-import-not-at-top
+  by_method = collections.defaultdict(set)
+  for (method, _), runs in groups.items():
+    by_method[method].update(r['run'] for r in runs)
+  fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
+  for method, run_dirs in sorted(by_method.items()):
+    grid, values = plot.seed_curves(sorted(run_dirs))
+    mean = values.mean(0)
+    band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
+                     for i in range(values.shape[1])])
+    ax.plot(grid, mean, label=f'{method} ({len(run_dirs)} seeds)')
+    ax.fill_between(grid, band[:, 0], band[:, 1], alpha=0.25)
+  ax.set_xlabel('environment steps (of the trained agent)')
+  ax.set_ylabel('evaluation return')
+  ax.grid(alpha=0.3)
+  ax.legend(fontsize=7)
+  fig.tight_layout()
+  fig.savefig(out)
+  plt.close(fig)
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--dir', required=True)
+  parser.add_argument('--out', required=True, help='output path without extension')
+  args = parser.parse_args()
+  try:
+    groups = collect(args.dir)
+  except ValueError as e:
+    parser.exit(2, f'error: {e}\n')
+  markdown, _ = table(groups)
+  os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+  with open(f'{args.out}.md', 'w') as f:
+    f.write(markdown)
+  curves(groups, f'{args.out}_curves.png')
+  print(markdown)
+
+
+if __name__ == '__main__':
+  main()

@@ -1,0 +1,218 @@
+r"""Runs a grid of experiments as Ray tasks, locally or on a cluster.
+
+    python launch/sweep.py --sweep=launch/sweeps/table1.py --dir=runs/table1
+    python launch/sweep.py --sweep=launch/sweeps/table1.py --dir=runs/table1 \
+        --ray_address=auto          # or HOST:PORT of a running cluster
+
+A sweep file defines `get_sweep()` returning a ConfigDict:
+
+    agent, task       the base config (launch/configs/experiment.py)
+    grid              {config key: [values]}, nested like the config (e.g.
+                      {'task': {'layout': [...]}, 'seed': [...]}): the cross
+                      product is the sweep; lists under 'agent' and 'task'
+                      themselves pick the base config
+    overrides         {config key: value}, nested the same way, for every run
+    evaluate_on       layouts on which each finished run is also evaluated
+    evaluate_episodes episodes of each of those evaluations
+    cpus, gpus        resources each run declares to Ray
+
+Each run is one call of `launch.experiment.run_experiment` (the entry point
+of launch/train.py) in its own folder `<dir>/<run name>`. Re-running a sweep
+skips finished runs and resumes interrupted ones from their checkpoints; a
+failing run is reported with its error and the others go on.
+"""
+
+import importlib.util
+import itertools
+import json
+import os
+import re
+import sys
+import traceback
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+# pylint: disable=wrong-import-position
+from absl import app
+from absl import flags
+from absl import logging
+
+from launch import evaluation
+from launch import experiment
+from launch.configs import experiment as experiment_config
+
+RUN_SPEC = 'run.json'
+
+
+DEFAULTS = dict(grid={}, overrides={}, evaluate_on=(), evaluate_episodes=100,
+                evaluate_seed=12345, cpus=1, gpus=0)
+
+
+def load_sweep(path):
+  """The sweep file's `get_sweep()`, with the optional fields filled in."""
+  if not os.path.exists(path):
+    raise ValueError(f'sweep file {path}: no such file')
+  spec = importlib.util.spec_from_file_location('sweep_file', path)
+  module = importlib.util.module_from_spec(spec)
+  spec.loader.exec_module(module)
+  sweep = module.get_sweep()
+  for key in ('agent', 'task'):
+    if key not in sweep:
+      raise ValueError(f'sweep file {path}: get_sweep() has no {key!r}')
+  for key, value in DEFAULTS.items():
+    if key not in sweep:
+      sweep[key] = value
+  return sweep
+
+
+def _set(config, path, value):
+  node = config
+  *parents, leaf = path.split('.')
+  for key in parents:
+    node = node[key]
+  if leaf not in node:
+    raise ValueError(f'sweep override {path}: the config has no such key')
+  node[leaf] = value
+
+
+def _flatten(tree, prefix=''):
+  """Nested dicts to {'a.b': leaf}; the sweep files nest config paths."""
+  tree = tree.to_dict() if hasattr(tree, 'to_dict') else dict(tree)
+  flat = {}
+  for key, value in tree.items():
+    path = f'{prefix}{key}'
+    if isinstance(value, dict) or hasattr(value, 'to_dict'):
+      flat.update(_flatten(value, f'{path}.'))
+    else:
+      flat[path] = value
+  return flat
+
+
+def _name(assignment):
+  parts = []
+  for path, value in assignment.items():
+    text = ','.join(map(str, value)) if isinstance(value, (list, tuple)) else str(value)
+    parts.append(f"{path.split('.')[-1]}={text}")
+  return re.sub(r'[^A-Za-z0-9_.,=-]+', '_', '-'.join(parts))
+
+
+def expand(sweep):
+  """The runs of a sweep: [(name, assignment)] in grid order."""
+  grid = _flatten(sweep.grid)
+  paths = list(grid)
+  runs = []
+  for values in itertools.product(*(grid[p] for p in paths)):
+    assignment = dict(zip(paths, values))
+    runs.append((_name(assignment), assignment))
+  return runs
+
+
+def build_config(sweep, assignment):
+  agent = assignment.get('agent', sweep.agent)
+  task = assignment.get('task', sweep.task)
+  config = experiment_config.get_config(task, agent)
+  for path, value in _flatten(sweep.overrides).items():
+    _set(config, path, value)
+  for path, value in assignment.items():
+    if path not in ('agent', 'task'):
+      _set(config, path, value)
+  experiment.validate(config)
+  return config
+
+
+def is_finished(run_dir, sweep):
+  needed = [experiment.RESULT] + [f'eval_{layout}.json' for layout in sweep.evaluate_on]
+  return all(os.path.exists(os.path.join(run_dir, n)) for n in needed)
+
+
+def run_one(sweep, name, assignment, sweep_dir):
+  """Trains (or resumes) one run, then its extra evaluations."""
+  run_dir = os.path.join(sweep_dir, name)
+  config = build_config(sweep, assignment)
+  os.makedirs(run_dir, exist_ok=True)
+  with open(os.path.join(run_dir, RUN_SPEC), 'w') as f:
+    json.dump({'name': name, 'assignment': assignment, 'agent': config.agent.name,
+               'task': config.task.name, 'layout': config.task.get('layout'),
+               'seed': config.seed}, f, indent=2)
+  experiment.run_experiment(config, run_dir, resume=True,
+                            command=f'python launch/sweep.py ({name})')
+  for layout in sweep.evaluate_on:
+    out = os.path.join(run_dir, f'eval_{layout}.json')
+    if os.path.exists(out):
+      continue
+    summary = evaluation.evaluate_checkpoint(
+        os.path.join(run_dir, experiment.CHECKPOINT), sweep.evaluate_episodes,
+        seed=sweep.evaluate_seed, task_overrides={'layout': layout})
+    tmp = out + '.tmp'
+    with open(tmp, 'w') as f:
+      json.dump(summary, f, indent=2)
+    os.replace(tmp, out)
+  return name
+
+
+def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None):
+  """Schedules the sweep's unfinished runs on Ray; returns {name: error}."""
+  import ray  # pylint: disable=g-import-not-at-top  (an optional extra)
+  sweep = load_sweep(sweep_path)
+  runs = expand(sweep)
+  for _, assignment in runs:
+    build_config(sweep, assignment)  # every run's config is valid before any starts
+  todo = [(n, a) for n, a in runs if not is_finished(os.path.join(sweep_dir, n), sweep)]
+  logging.info('%d runs, %d finished, %d to run', len(runs), len(runs) - len(todo), len(todo))
+  if not todo:
+    return {}
+  if ray_address:
+    ray.init(address=ray_address)
+  else:
+    ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False)
+  remote = ray.remote(num_cpus=sweep.cpus, num_gpus=sweep.gpus, max_retries=0)(_ray_task)
+  pending = {remote.remote(sweep.to_dict(), n, a, os.path.abspath(sweep_dir)): n
+             for n, a in todo}
+  errors = {}
+  while pending:
+    done, _ = ray.wait(list(pending), num_returns=1)
+    name = pending.pop(done[0])
+    ok, message = ray.get(done[0])
+    if ok:
+      logging.info('finished %s (%d left)', name, len(pending))
+    else:
+      errors[name] = message
+      logging.error('run %s failed: %s', name, message.strip().splitlines()[-1])
+  ray.shutdown()
+  return errors
+
+
+def _ray_task(sweep_dict, name, assignment, sweep_dir):
+  import ml_collections  # pylint: disable=g-import-not-at-top
+  import torch  # pylint: disable=g-import-not-at-top
+  torch.set_num_threads(1)
+  try:
+    run_one(ml_collections.ConfigDict(sweep_dict), name, assignment, sweep_dir)
+    return True, ''
+  except Exception:  # pylint: disable=broad-except  (reported, the sweep goes on)
+    return False, traceback.format_exc()
+
+
+flags.DEFINE_string('sweep', None, 'Sweep file (defines get_sweep()).', required=True)
+flags.DEFINE_string('dir', None, 'Sweep folder (default runs/<sweep file name>).')
+flags.DEFINE_string('ray_address', None, 'Ray cluster address (HOST:PORT or auto); '
+                    'default: start a local Ray with this machine\'s cores.')
+flags.DEFINE_integer('num_cpus', None, 'CPUs of the local Ray (default: all).')
+
+
+def main(argv):
+  del argv
+  f = flags.FLAGS
+  sweep_dir = f.dir or os.path.join(
+      'runs', os.path.splitext(os.path.basename(f.sweep))[0])
+  try:
+    errors = run_sweep(f.sweep, sweep_dir, f.ray_address, f.num_cpus)
+  except ValueError as e:
+    sys.exit(f'error: {e}')
+  if errors:
+    sys.exit(f'error: {len(errors)} run(s) failed: {sorted(errors)} (see the log above)')
+  print(f'{sweep_dir}: all runs finished')
+
+
+if __name__ == '__main__':
+  app.run(main)

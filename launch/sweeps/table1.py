@@ -1,0 +1,21 @@
+"""The report's Tables 1 and 2: hierarchy vs from-scratch DDPG, 5 seeds,
+trained on the fixed course and on random courses, each evaluated on the
+training layout and on shifted layouts."""
+
+import ml_collections
+
+
+def get_sweep():
+  return ml_collections.ConfigDict(dict(
+      agent='dqn_meta',
+      task='obstacles',
+      grid={
+          'agent': ['dqn_meta', 'ddpg'],
+          'task': {'layout': ['train', 'random']},
+          'seed': [0, 1, 2, 3, 4],
+      },
+      overrides={},
+      evaluate_on=('train', 'shifted'),
+      evaluate_episodes=100,
+      cpus=1,
+  ))
