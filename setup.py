@@ -24,6 +24,6 @@ setuptools.setup(
     extras_require={
         'test': ['pytest>=7', 'matplotlib>=3.7'],
         'plot': ['matplotlib>=3.7'],
-        'sweep': ['ray>=2.9', 'matplotlib>=3.7'],
+        'sweep': ['ray>=2.9', 'matplotlib>=3.7', 'scipy>=1.10'],
     },
 )
