@@ -150,11 +150,16 @@ def run_one(sweep, name, assignment, sweep_dir):
   return name
 
 
-def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None):
-  """Schedules the sweep's unfinished runs on Ray; returns {name: error}."""
+def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None):
+  """Schedules the sweep's unfinished runs on Ray; returns {name: error}.
+
+  `only`: a regular expression; only runs whose name it matches are run.
+  """
   import ray  # pylint: disable=g-import-not-at-top  (an optional extra)
   sweep = load_sweep(sweep_path)
   runs = expand(sweep)
+  if only:
+    runs = [(n, a) for n, a in runs if re.search(only, n)]
   for _, assignment in runs:
     build_config(sweep, assignment)  # every run's config is valid before any starts
   todo = [(n, a) for n, a in runs if not is_finished(os.path.join(sweep_dir, n), sweep)]
@@ -198,6 +203,7 @@ flags.DEFINE_string('dir', None, 'Sweep folder (default runs/<sweep file name>).
 flags.DEFINE_string('ray_address', None, 'Ray cluster address (HOST:PORT or auto); '
                     'default: start a local Ray with this machine\'s cores.')
 flags.DEFINE_integer('num_cpus', None, 'CPUs of the local Ray (default: all).')
+flags.DEFINE_string('only', None, 'Regular expression: run only the matching run names.')
 
 
 def main(argv):
@@ -206,7 +212,7 @@ def main(argv):
   sweep_dir = f.dir or os.path.join(
       'runs', os.path.splitext(os.path.basename(f.sweep))[0])
   try:
-    errors = run_sweep(f.sweep, sweep_dir, f.ray_address, f.num_cpus)
+    errors = run_sweep(f.sweep, sweep_dir, f.ray_address, f.num_cpus, f.only)
   except ValueError as e:
     sys.exit(f'error: {e}')
   if errors:
