@@ -93,11 +93,11 @@ def test_unused_pool_blocks_are_parked_without_collision():
 def test_reset_does_not_recompile():
   env = hier_composer.load('obstacles', random_state=0)
   env.reset()
-  physics = env.physics._physics if hasattr(env.physics, '_physics') else env.physics
   model_ptr = env.physics.model.ptr
+  layout = env.task.arena.layout
   env.reset()
   assert env.physics.model.ptr is model_ptr
-  del physics
+  assert env.task.arena.layout is not layout
 
 
 def test_layout_bigger_than_the_pool_is_rejected():

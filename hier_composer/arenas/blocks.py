@@ -12,7 +12,6 @@ Unused blocks are parked far behind the start, invisible and collision-free.
 import dataclasses
 
 from dm_control.composer import variation
-from dm_control.composer.variation import distributions
 import numpy as np
 
 from hier_composer.arenas.floor import Floor
@@ -35,6 +34,11 @@ class Layout:
   @property
   def num_blocks(self):
     return len(self.front)
+
+
+def _parked_x(indices, max_length):
+  """Where unused blocks wait: far behind the start, apart from each other."""
+  return _PARK_X - 2 * max_length * np.asarray(indices)
 
 
 def _per_block(value, num_blocks, random_state):
@@ -94,7 +98,7 @@ class BlockCourse(Floor):
     self._blocks = []
     for i in range(max_blocks):
       body = self._mjcf_root.worldbody.add(
-          'body', name=f'block_{i}', pos=(_PARK_X - 2 * max_length * i, 0, 0))
+          'body', name=f'block_{i}', pos=(_parked_x(i, max_length), 0, 0))
       self._block_bodies.append(body)
       self._blocks.append(body.add(
           'geom', name=f'block_{i}', type='box',
@@ -160,7 +164,7 @@ class BlockCourse(Floor):
     size[:n, 2] = layout.height / 2
     body_pos = np.zeros((self._max_blocks, 3))
     body_pos[:n, 0] = layout.front + layout.length / 2
-    body_pos[n:, 0] = _PARK_X - 2 * self._max_length * np.arange(self._max_blocks - n)
+    body_pos[n:, 0] = _parked_x(np.arange(self._max_blocks - n), self._max_length)
     geom_pos = np.zeros((self._max_blocks, 3))
     geom_pos[:, 2] = size[:, 2]
     active = (np.arange(self._max_blocks) < n).astype(np.int32)
@@ -177,7 +181,3 @@ class BlockCourse(Floor):
     geoms.rgba = rgba
     self._layout = layout
 
-
-def uniform(low, high):
-  """A per-block draw from [low, high], or the number itself if they agree."""
-  return low if low == high else distributions.Uniform(low, high)
