@@ -11,6 +11,13 @@ chosen option for `steps_per_option` low-level steps (N=10 in the report),
 sums the rewards (discounted by `option_discount` within the option, 1.0 by
 default) and stops early when the episode ends. Its observation is the
 wrapped environment's full observation: the meta-controller's.
+
+With `interrupt_every=k` (0 < k < steps_per_option), the meta-controller is
+asked every k low-level steps instead: choosing the running option lets it
+continue (up to steps_per_option steps in all), choosing another interrupts
+it. The observation then also carries `option/active` (one-hot of the
+running option) and `option/elapsed` (the fraction of steps_per_option it
+has run), so the meta-controller can tell continuing from starting.
 """
 
 import json
@@ -74,16 +81,23 @@ class Option:
 class OptionEnvironment(dm_env.Environment):
   """Runs one option per meta step; see the module docstring."""
 
-  def __init__(self, environment, options, steps_per_option=10, option_discount=1.0):
+  def __init__(self, environment, options, steps_per_option=10, option_discount=1.0,
+               interrupt_every=0):
     if not options:
       raise ValueError('OptionEnvironment needs at least one option')
     if steps_per_option < 1:
       raise ValueError(f'steps_per_option={steps_per_option}: expected >= 1')
+    if not 0 <= interrupt_every < steps_per_option:
+      raise ValueError(f'interrupt_every={interrupt_every}: expected 0 (off) or '
+                       f'1..{steps_per_option - 1} (below steps_per_option)')
     self._env = environment
     self._options = list(options)
     self._steps_per_option = int(steps_per_option)
     self._option_discount = float(option_discount)
+    self._interrupt_every = int(interrupt_every)
     self._timestep = None
+    self._active = None     # index of the running option (interruptible mode)
+    self._elapsed = 0       # its low-level steps so far
     self.low_level_steps = 0
 
   @property
@@ -109,18 +123,38 @@ class OptionEnvironment(dm_env.Environment):
     return self._env.random_state
 
   def control_timestep(self):
-    return self._env.control_timestep() * self._steps_per_option
+    return self._env.control_timestep() * (
+        self._interrupt_every or self._steps_per_option)
+
+  def _observation(self):
+    observation = self._timestep.observation
+    if not self._interrupt_every:
+      return observation
+    active = np.zeros(len(self._options), np.float32)
+    if self._active is not None:
+      active[self._active] = 1.0
+    return dict(observation, **{
+        'option/active': active,
+        'option/elapsed': np.array([self._elapsed / self._steps_per_option], np.float32)})
 
   def reset(self):
     self._timestep = self._env.reset()
-    return dm_env.restart(self._timestep.observation)
+    self._active, self._elapsed = None, 0
+    return dm_env.restart(self._observation())
 
   def step(self, action):
     if self._timestep is None or self._timestep.last():
       return self.reset()
-    option = self._options[int(action)]
+    action = int(action)
+    steps = self._steps_per_option
+    if self._interrupt_every:
+      if action != self._active or self._elapsed >= self._steps_per_option:
+        self._active, self._elapsed = action, 0   # start (or interrupt for) it
+      steps = min(self._interrupt_every, self._steps_per_option - self._elapsed)
+      self._elapsed += steps
+    option = self._options[action]
     total, scale, discount = 0.0, 1.0, 1.0
-    for _ in range(self._steps_per_option):
+    for _ in range(steps):
       self._timestep = self._env.step(option.act(self._timestep.observation))
       self.low_level_steps += 1
       total += scale * self._timestep.reward
@@ -129,10 +163,14 @@ class OptionEnvironment(dm_env.Environment):
       if self._timestep.last():
         break
     step_type = dm_env.StepType.LAST if self._timestep.last() else dm_env.StepType.MID
-    return dm_env.TimeStep(step_type, total, discount, self._timestep.observation)
+    return dm_env.TimeStep(step_type, total, discount, self._observation())
 
   def observation_spec(self):
-    return self._env.observation_spec()
+    spec = dict(self._env.observation_spec())
+    if self._interrupt_every:
+      spec['option/active'] = specs.Array((len(self._options),), np.float32, 'option/active')
+      spec['option/elapsed'] = specs.Array((1,), np.float32, 'option/elapsed')
+    return spec
 
   def action_spec(self):
     return specs.DiscreteArray(len(self._options), name='option')

@@ -57,7 +57,8 @@ def make_environment(config, seed):
                            **tasks.load_kwargs(config.task))
   if config.agent.name == 'dqn_meta':
     env = OptionEnvironment(env, make_options(config.agent, env),
-                            config.agent.steps_per_option, config.agent.option_discount)
+                            config.agent.steps_per_option, config.agent.option_discount,
+                            config.agent.interrupt_every)
   return env
 
 

@@ -35,13 +35,14 @@ def test_the_default_config_lists_the_shipped_primitives():
     assert os.path.exists(os.path.splitext(path)[0] + '.json'), 'its card is missing'
 
 
-def test_train_dqn_meta_works_with_no_flags_but_size(tmp_path):
+@pytest.mark.parametrize('extra', [[], ['--config.agent.interrupt_every=5']])
+def test_train_dqn_meta_works_with_no_flags_but_size(tmp_path, extra):
   workdir = tmp_path / 'meta'
   result = subprocess.run(
       [sys.executable, os.path.join(ROOT, 'launch', 'train.py'), '--task=obstacles',
        '--agent=dqn_meta', f'--workdir={workdir}', '--config.total_steps=120',
        '--config.eval_every=120', '--config.eval_episodes=1',
-       '--config.task.time_limit=10.0', '--config.agent.learning_starts=50'],
+       '--config.task.time_limit=10.0', '--config.agent.learning_starts=50', *extra],
       capture_output=True, text=True, timeout=300, cwd=tmp_path)  # not the repo root
   assert result.returncode == 0, result.stderr
   assert (workdir / 'result.json').exists() and (workdir / 'checkpoint.pt').exists()

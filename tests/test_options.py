@@ -116,3 +116,23 @@ class OptionEnvironmentConformance(test_utils.EnvironmentTestMixin, unittest.Tes
     env = hier_composer.load('obstacles', random_state=0, time_limit=1.0)
     option = Option('o', f'{workdir}/checkpoint.pt', env.observation_spec(), env.action_spec())
     return OptionEnvironment(env, [option, option], steps_per_option=5)
+
+
+def test_interruptible_options_continue_or_switch_every_k_steps(tiny_ddpg_run):
+  env = hier_composer.load('run', random_state=0, time_limit=5.0)
+  meta = OptionEnvironment(env, _options(tiny_ddpg_run, env), steps_per_option=10,
+                           interrupt_every=4)
+  assert meta.observation_spec()['option/active'].shape == (2,)
+  ts = meta.reset()
+  np.testing.assert_array_equal(ts.observation['option/active'], [0, 0])
+  elapsed = []
+  for action in (0, 0, 0, 0, 1, 1):
+    ts = meta.step(action)
+    elapsed.append(float(ts.observation['option/elapsed'][0]))
+  # 4 + 4 + 2 steps (option 0 completes its 10), a fresh start of 0 (4),
+  # then an interruption by option 1 (4 + 4).
+  assert elapsed == pytest.approx([0.4, 0.8, 1.0, 0.4, 0.4, 0.8])
+  np.testing.assert_array_equal(ts.observation['option/active'], [0, 1])
+  assert meta.low_level_steps == 4 + 4 + 2 + 4 + 4 + 4
+  with pytest.raises(ValueError, match='interrupt_every=10'):
+    OptionEnvironment(env, _options(tiny_ddpg_run, env), 10, interrupt_every=10)

@@ -28,6 +28,9 @@ def get_config():
                          'checkpoints/jump_far.pt')
   config.steps_per_option = 10
   config.option_discount = 1.0      # sum the low-level rewards within an option
+  # k > 0: the meta-controller may interrupt the running option every k
+  # low-level steps (agents/options.py); 0: options run their N steps.
+  config.interrupt_every = 0
   return config
 
 
