@@ -17,11 +17,14 @@ import collections
 import glob
 import json
 import os
+import shutil
 
 import numpy as np
 
 from launch import stats
 
+SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
+               'episodes.csv')
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
 
@@ -109,11 +112,27 @@ def curves(groups, out):
   plt.close(fig)
 
 
+def archive(sweep_dir, out_dir):
+  """Copies each run's small result files (no checkpoints) for committing."""
+  for spec_path in sorted(glob.glob(os.path.join(sweep_dir, '*', 'run.json'))):
+    run_dir = os.path.dirname(spec_path)
+    target = os.path.join(out_dir, os.path.basename(run_dir))
+    os.makedirs(target, exist_ok=True)
+    names = list(SMALL_FILES) + [os.path.basename(p) for p in
+                                 glob.glob(os.path.join(run_dir, 'eval_*.json'))]
+    for name in names:
+      if os.path.exists(os.path.join(run_dir, name)):
+        shutil.copy2(os.path.join(run_dir, name), target)
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--dir', required=True)
   parser.add_argument('--out', required=True, help='output path without extension')
+  parser.add_argument('--archive', help='also copy the runs\' small files here')
   args = parser.parse_args()
+  if args.archive:
+    archive(args.dir, args.archive)
   try:
     groups = collect(args.dir)
   except ValueError as e:

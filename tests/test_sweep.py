@@ -111,3 +111,10 @@ def test_aggregate_matches_the_runs(tmp_path):
   assert '25.0 +- 11.2' in markdown
   with pytest.raises(ValueError, match='no finished runs'):
     aggregate.collect(tmp_path / 'empty')
+
+
+def test_archive_copies_the_small_files_only(tmp_path):
+  _fake_run(tmp_path / 'sweep', 'a0', 'dqn_meta', 'train', {'train': [1, 2]})
+  (tmp_path / 'sweep' / 'a0' / 'checkpoint.pt').write_bytes(b'x' * 100)
+  aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
+  assert sorted(os.listdir(tmp_path / 'docs' / 'a0')) == ['eval_train.json', 'run.json']
