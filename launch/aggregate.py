@@ -87,6 +87,18 @@ def table(groups):
   return '\n'.join(lines) + '\n', rows
 
 
+def env_steps_per_agent_step(run_dir):
+  """Low-level env steps per agent step: N for the meta-controller, else 1."""
+  path = os.path.join(run_dir, 'config.json')
+  if not os.path.exists(path):
+    return 1
+  with open(path) as f:
+    agent = json.load(f)['agent']
+  if agent['name'] != 'dqn_meta':
+    return 1
+  return agent.get('interrupt_every') or agent['steps_per_option']
+
+
 def curves(groups, out):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
@@ -97,13 +109,16 @@ def curves(groups, out):
     by_method[method].update(r['run'] for r in runs)
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
   for method, run_dirs in sorted(by_method.items()):
-    grid, values = plot.seed_curves(sorted(run_dirs))
+    run_dirs = sorted(run_dirs)
+    grid, values = plot.seed_curves(run_dirs)
+    grid = grid * env_steps_per_agent_step(run_dirs[0])
     mean = values.mean(0)
     band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
                      for i in range(values.shape[1])])
     ax.plot(grid, mean, label=f'{method} ({len(run_dirs)} seeds)')
     ax.fill_between(grid, band[:, 0], band[:, 1], alpha=0.25)
-  ax.set_xlabel('environment steps (of the trained agent)')
+  ax.set_xlabel('environment steps (the meta-controller\'s low-level steps; '
+                'primitives\' pre-training not included)', fontsize=7)
   ax.set_ylabel('evaluation return')
   ax.grid(alpha=0.3)
   ax.legend(fontsize=7)
