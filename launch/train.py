@@ -80,8 +80,6 @@ def main(argv):
   workdir = flags.FLAGS.workdir or os.path.join(
       'runs', f'{config.task.name}_{config.agent.name}_s{config.seed}')
   try:
-    experiment.validate(config)
-    hier_composer.load(config.task.name, **experiment_config.tasks.load_kwargs(config.task))
     command = ' '.join(['python', 'launch/train.py'] + [shlex.quote(a) for a in sys.argv[1:]])
     summary = experiment.run_experiment(config, workdir, resume=flags.FLAGS.resume,
                                         command=command)
