@@ -52,7 +52,7 @@ def main():
   sequential = time.perf_counter() - start
 
   start = time.perf_counter()
-  ray.init(num_cpus=os.cpu_count(), include_dashboard=False)
+  ray.init(address='local', num_cpus=os.cpu_count(), include_dashboard=False)
   ray.get(ray.remote(lambda: None).remote())
   ray.shutdown()
   startup = time.perf_counter() - start

@@ -169,7 +169,8 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
   if ray_address:
     ray.init(address=ray_address)
   else:
-    ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False)
+    # 'local': always a fresh local instance, never someone else's cluster.
+    ray.init(address='local', num_cpus=num_cpus or os.cpu_count(), include_dashboard=False)
   remote = ray.remote(num_cpus=sweep.cpus, num_gpus=sweep.gpus, max_retries=0)(_ray_task)
   pending = {remote.remote(sweep.to_dict(), n, a, os.path.abspath(sweep_dir)): n
              for n, a in todo}
