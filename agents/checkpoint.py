@@ -48,6 +48,16 @@ def save(path, payload):
       os.remove(tmp)
 
 
+def save_json(path, data):
+  """Writes `data` as JSON atomically (temp file + rename), like `save`."""
+  path = os.fspath(path)
+  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+  tmp = f'{path}.tmp.{os.getpid()}'
+  with open(tmp, 'w') as f:
+    json.dump(data, f, indent=2)
+  os.replace(tmp, path)
+
+
 def load(path, agent=None, env=None):
   """Reads a checkpoint; `agent` and `env` (descriptions) are checked if given."""
   path = os.fspath(path)

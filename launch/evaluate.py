@@ -9,7 +9,6 @@ cleared, stuck, upside down). The task is the checkpoint's own unless
 OSMesa); no viewer, no display.
 """
 
-import json
 import os
 import sys
 
@@ -19,6 +18,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from absl import app
 from absl import flags
 
+from agents import checkpoint
 from launch import evaluation
 
 flags.DEFINE_string('checkpoint', None, 'Checkpoint file to evaluate.', required=True)
@@ -44,11 +44,7 @@ def main(argv):
     if key != 'returns':
       print(f'{key:>22s}: {value}')
   if f.json:
-    os.makedirs(os.path.dirname(os.path.abspath(f.json)), exist_ok=True)
-    tmp = f'{f.json}.tmp'
-    with open(tmp, 'w') as out:
-      json.dump(summary, out, indent=2)
-    os.replace(tmp, f.json)
+    checkpoint.save_json(f.json, summary)
 
 
 if __name__ == '__main__':

@@ -221,8 +221,5 @@ def run_experiment(config, workdir, resume=False, command=None):
                  returns=result['returns'])
   if tensorboard:
     tensorboard.close()
-  tmp = f'{result_path}.tmp'
-  with open(tmp, 'w') as f:
-    json.dump(summary, f, indent=2)
-  os.replace(tmp, result_path)
+  checkpoint.save_json(result_path, summary)
   return summary

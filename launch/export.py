@@ -51,11 +51,7 @@ def export(workdir, out, episodes, seed):
                      if k not in ('checkpoint', 'returns')},
       'evaluation_returns': summary['returns'],
   }
-  card_path = os.path.splitext(out)[0] + '.json'
-  tmp = card_path + '.tmp'
-  with open(tmp, 'w') as f:
-    json.dump(card, f, indent=2)
-  os.replace(tmp, card_path)
+  checkpoint.save_json(os.path.splitext(out)[0] + '.json', card)
   return card
 
 

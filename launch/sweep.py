@@ -37,6 +37,7 @@ from absl import app
 from absl import flags
 from absl import logging
 
+from agents import checkpoint
 from launch import evaluation
 from launch import experiment
 from launch.configs import experiment as experiment_config
@@ -143,10 +144,7 @@ def run_one(sweep, name, assignment, sweep_dir):
     summary = evaluation.evaluate_checkpoint(
         os.path.join(run_dir, experiment.CHECKPOINT), sweep.evaluate_episodes,
         seed=sweep.evaluate_seed, task_overrides={'layout': layout})
-    tmp = out + '.tmp'
-    with open(tmp, 'w') as f:
-      json.dump(summary, f, indent=2)
-    os.replace(tmp, out)
+    checkpoint.save_json(out, summary)
   return name
 
 
