@@ -97,13 +97,15 @@ class DDPG:
 
   # Learning ---------------------------------------------------------------
 
-  def update(self):
+  def update(self, train_actor=True):
+    """`train_actor=False`: a critic-only step (e.g. while a warm-started
+    critic catches up with a new reward before the policy follows it)."""
     config = self.config
     if self.steps < config.learning_starts or self.replay.size < config.batch_size:
       return {}
     metrics = {}
     for _ in range(config.updates_per_step):
-      metrics = self._update_once()
+      metrics = self._update_once(train_actor)
     if self.param_noise is not None and self.steps % config.param_noise_adapt_every == 0:
       obs = self.replay.sample(config.batch_size, self.rng)[0]
       metrics['param_noise_distance'] = self.param_noise.adapt(
@@ -111,7 +113,7 @@ class DDPG:
       metrics['param_noise_stddev'] = self.param_noise.stddev
     return metrics
 
-  def _update_once(self):
+  def _update_once(self, train_actor):
     config = self.config
     obs, action, reward, discount, next_obs = self.replay.sample(
         config.batch_size, self.rng)
@@ -123,12 +125,16 @@ class DDPG:
     critic_loss.backward()
     self.critic_opt.step()
 
-    self.critic.requires_grad_(False)  # the actor step needs dQ/da only
-    actor_loss = -self.critic(obs, self.actor(obs)).mean()
-    self.actor_opt.zero_grad(set_to_none=True)
-    actor_loss.backward()
-    self.actor_opt.step()
-    self.critic.requires_grad_(True)
+    if train_actor:
+      self.critic.requires_grad_(False)  # the actor step needs dQ/da only
+      actor_loss = -self.critic(obs, self.actor(obs)).mean()
+      self.actor_opt.zero_grad(set_to_none=True)
+      actor_loss.backward()
+      self.actor_opt.step()
+      self.critic.requires_grad_(True)
+    else:
+      with torch.no_grad():
+        actor_loss = -self.critic(obs, self.actor(obs)).mean()
 
     with torch.no_grad():
       torch._foreach_lerp_(self._target, self._online, config.tau)

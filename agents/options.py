@@ -1,9 +1,14 @@
 """The option layer: trained low-level policies as discrete meta actions.
 
-An `Option` is a frozen policy loaded from a checkpoint of this project,
-with the observation mapping it was trained on (its checkpoint names the
-observation keys and shapes; the environment it now runs in may offer
-more, e.g. the obstacle distance, which the option never sees).
+An `Option` is a policy loaded from a checkpoint of this project, with the
+observation mapping it was trained on (its checkpoint names the observation
+keys and shapes; the environment it now runs in may offer more, e.g. the
+obstacle distance, which the option never sees). Frozen by default; given a
+`finetune` config it carries a learner (DDPG, warm-started from the
+checkpoint's actor and critic) that keeps training on the low-level
+transitions of the steps it runs, with the wrapped task's reward: the
+report's suggested next step. The meta-controller's checkpoint holds those
+learners (agents/meta.py).
 
 `OptionEnvironment` wraps a `dm_env` and a list of options into a `dm_env`
 with a `DiscreteArray(len(options))` action spec: one meta step runs the
@@ -29,6 +34,8 @@ import numpy as np
 import torch
 
 from agents import checkpoint
+from agents.core import Transition
+from agents.ddpg import DDPG
 from agents.networks import Actor
 from agents.specs import ObservationFlattener
 
@@ -44,13 +51,34 @@ def _ddpg_policy(payload):
   return actor
 
 
+def _ddpg_learner(payload, observation_spec, action_spec, finetune, seed):
+  """A DDPG agent holding the checkpoint's actor, critic and targets, with
+  fresh optimizers at the fine-tuning learning rates, an empty replay and
+  randomness of its own seed."""
+  config = ml_collections.ConfigDict(json.loads(payload['config'])).agent
+  config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
+                batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
+                random_steps=0, learning_starts=0)
+  learner = DDPG(observation_spec, action_spec, config, seed,
+                 observation_keys=payload['env']['observation']['keys'])
+  for name in ('actor', 'critic', 'actor_target', 'critic_target'):
+    getattr(learner, name).load_state_dict(payload['state'][name])
+  if learner.param_noise is not None and payload['state'].get('param_noise'):
+    learner.param_noise.load_state_dict(payload['state']['param_noise'])
+    learner.param_noise.perturb(learner.actor, learner.generator)
+  return learner
+
+
 POLICY_LOADERS = {'ddpg': _ddpg_policy}
+LEARNER_LOADERS = {'ddpg': _ddpg_learner}
 
 
 class Option:
-  """A frozen low-level policy and the observation entries it reads."""
+  """A low-level policy and the observation entries it reads; frozen unless
+  given a `finetune` config (actor_lr, critic_lr, batch_size,
+  replay_capacity, learning_starts, critic_warmup, explore)."""
 
-  def __init__(self, name, path, observation_spec, action_spec):
+  def __init__(self, name, path, observation_spec, action_spec, finetune=None, seed=0):
     payload = checkpoint.load(path)
     if payload['agent'] not in POLICY_LOADERS:
       raise checkpoint.CheckpointError(
@@ -70,19 +98,39 @@ class Option:
           f'the environment expects {list(action_spec.shape)}')
     self.name = name
     self.path = str(path)
-    self.policy = POLICY_LOADERS[payload['agent']](payload).eval().requires_grad_(False)
+    self.learner = None
+    self.finetune = finetune
+    if finetune is None:
+      self.policy = POLICY_LOADERS[payload['agent']](payload).eval().requires_grad_(False)
+    else:
+      self.learner = LEARNER_LOADERS[payload['agent']](
+          payload, observation_spec, action_spec, finetune, seed)
+      self.policy = self.learner.policy()
     self.flatten = ObservationFlattener(observation_spec, saved['observation']['keys'])
 
   @torch.inference_mode()
-  def act(self, observation):
+  def act(self, observation, explore=False):
+    if self.learner is not None and explore and self.finetune.explore:
+      return self.learner.select_action(observation, explore=True)
     return self.policy(torch.from_numpy(self.flatten(observation))).numpy()
+
+  def learn(self, transition):
+    """Stores one low-level transition; updates once enough are stored."""
+    self.learner.observe(transition)
+    if self.learner.replay.size < max(self.finetune.learning_starts,
+                                      self.finetune.batch_size):
+      return {}
+    return self.learner.update(
+        train_actor=self.learner.updates >= self.finetune.critic_warmup)
 
 
 class OptionEnvironment(dm_env.Environment):
   """Runs one option per meta step; see the module docstring."""
 
   def __init__(self, environment, options, steps_per_option=10, option_discount=1.0,
-               interrupt_every=0):
+               interrupt_every=0, learn=False):
+    """`learn`: options with a learner explore and train on the steps they run
+    (the training environment); otherwise they act deterministically."""
     if not options:
       raise ValueError('OptionEnvironment needs at least one option')
     if steps_per_option < 1:
@@ -95,6 +143,7 @@ class OptionEnvironment(dm_env.Environment):
     self._steps_per_option = int(steps_per_option)
     self._option_discount = float(option_discount)
     self._interrupt_every = int(interrupt_every)
+    self._learn = bool(learn)
     self._timestep = None
     self._active = None     # index of the running option (interruptible mode)
     self._elapsed = 0       # its low-level steps so far
@@ -153,10 +202,17 @@ class OptionEnvironment(dm_env.Environment):
       steps = min(self._interrupt_every, self._steps_per_option - self._elapsed)
       self._elapsed += steps
     option = self._options[action]
+    learn = self._learn and option.learner is not None
     total, scale, discount = 0.0, 1.0, 1.0
     for _ in range(steps):
-      self._timestep = self._env.step(option.act(self._timestep.observation))
+      previous = self._timestep
+      low_level_action = option.act(previous.observation, explore=self._learn)
+      self._timestep = self._env.step(low_level_action)
       self.low_level_steps += 1
+      if learn:
+        option.learn(Transition(previous.observation, low_level_action,
+                                self._timestep.reward, self._timestep.discount,
+                                self._timestep.observation, self._timestep.last()))
       total += scale * self._timestep.reward
       discount *= self._timestep.discount
       scale *= self._option_discount * self._timestep.discount

@@ -11,6 +11,9 @@ environment of its own (benchmarks/.venv-sb3) with SB3 and this project.
 
     python benchmarks/train_speed.py --setup         # once, about a minute
     python benchmarks/train_speed.py --repeats 3 --threads 2
+
+Ours runs in each of `--variants`, a float32 matmul precision (the
+experiment config's `matmul_precision`).
 """
 
 import argparse
@@ -30,6 +33,7 @@ _COMMON = textwrap.dedent('''
     import numpy as np, torch
     import hier_composer
     warmup, steps, threads = (int(a) for a in sys.argv[1:4])
+    precision = sys.argv[4]
     torch.set_num_threads(threads)
     env = hier_composer.load('run', random_state=0)
 ''')
@@ -38,6 +42,8 @@ OURS = _COMMON + textwrap.dedent('''
     from agents.core import Transition
     from agents.ddpg import DDPG
     from launch.configs import ddpg as ddpg_config
+    from launch.experiment import configure_torch
+    configure_torch(threads, precision)
     config = ddpg_config.get_config()
     config.update(random_steps=warmup, learning_starts=warmup, batch_size=256,
                   hidden_sizes=(256, 256), updates_per_step=1)
@@ -100,10 +106,10 @@ def setup():
   subprocess.run(pip + ['-e', ROOT], check=True)
 
 
-def _run(code, args):
+def _run(code, args, variant='highest'):
   env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
   out = subprocess.run([PYTHON, '-c', code, str(args.warmup), str(args.steps),
-                        str(args.threads)], cwd=ROOT, env=env, check=True,
+                        str(args.threads), variant], cwd=ROOT, env=env, check=True,
                        capture_output=True, text=True).stdout
   return json.loads(out.strip().splitlines()[-1])['steps_per_second']
 
@@ -115,22 +121,27 @@ def main():
   parser.add_argument('--warmup', type=int, default=1000)
   parser.add_argument('--steps', type=int, default=2000)
   parser.add_argument('--threads', type=int, default=2)
+  parser.add_argument('--variants', nargs='+', default=['highest', 'medium'],
+                      help='ours at these float32 matmul precisions')
   args = parser.parse_args()
   if args.setup:
     setup()
   if not os.path.exists(PYTHON):
     sys.exit(f'error: {VENV} is missing: run with --setup first')
-  rates = {'hier-composer DDPG': [], 'stable-baselines3 DDPG': []}
+  reference = 'stable-baselines3 DDPG'
+  runs = {reference: lambda: _run(SB3, args)}
+  for variant in args.variants:
+    runs[f'hier-composer DDPG, {variant}'] = lambda v=variant: _run(OURS, args, v)
+  rates = {name: [] for name in runs}
   for _ in range(args.repeats):
-    rates['hier-composer DDPG'].append(_run(OURS, args))
-    rates['stable-baselines3 DDPG'].append(_run(SB3, args))
+    for name, run in runs.items():
+      rates[name].append(run())
   median = {k: statistics.median(v) for k, v in rates.items()}
   for name, values in rates.items():
-    print(f'{name:24s} {median[name]:7.1f} env steps/s  (runs: '
-          f'{", ".join(f"{v:.1f}" for v in values)})')
-  print(f'ratio: {median["hier-composer DDPG"] / median["stable-baselines3 DDPG"]:.2f}x '
-        f'({args.threads} torch threads, {args.steps} learning steps after '
-        f'{args.warmup} warm-up steps, median of {args.repeats})')
+    print(f'{name:34s} {median[name]:7.1f} env steps/s  {median[name] / median[reference]:.2f}x'
+          f'  (runs: {", ".join(f"{v:.1f}" for v in values)})')
+  print(f'({args.threads} torch threads, {args.steps} learning steps after '
+        f'{args.warmup} warm-up steps, median of {args.repeats}; SB3 uses fp32 matmuls)')
 
 
 if __name__ == '__main__':

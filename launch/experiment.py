@@ -38,6 +38,7 @@ CHECKPOINT = 'checkpoint.pt'
 EPISODES_CSV = 'episodes.csv'
 EVAL_CSV = 'eval.csv'
 RESULT = 'result.json'
+MATMUL_PRECISIONS = ('highest', 'high', 'medium')
 EVAL_SEED_OFFSET = 1_000_003
 
 
@@ -50,7 +51,17 @@ def validate(config):
   if not isinstance(config.eval_episodes, int) or config.eval_episodes < 0:
     raise ValueError(f'config.eval_episodes={config.eval_episodes!r}: expected an '
                      'integer >= 0')
+  if config.matmul_precision not in MATMUL_PRECISIONS:
+    raise ValueError(f'config.matmul_precision={config.matmul_precision!r}: expected '
+                     f'one of {list(MATMUL_PRECISIONS)}')
   factory.validate_agent_config(config.agent)
+
+
+def configure_torch(threads, matmul_precision):
+  """Process-wide torch settings of a run: CPU threads, and float32 matmul
+  precision ('medium' lets oneDNN use bf16 matrix units, fp32 accumulate)."""
+  torch.set_num_threads(int(threads))
+  torch.set_float32_matmul_precision(matmul_precision)
 
 
 def _truncate_csv(path, max_step):
@@ -105,10 +116,11 @@ def run_experiment(config, workdir, resume=False, command=None):
 
   # Seeding: one block, every source of randomness derived from config.seed.
   seed = int(config.seed)
-  torch.set_num_threads(int(config.torch_threads))
+  configure_torch(config.torch_threads, config.matmul_precision)
   torch.manual_seed(seed)
-  env = factory.make_environment(config, seed)
-  eval_env = factory.make_environment(config, seed + EVAL_SEED_OFFSET)
+  env = factory.make_environment(config, seed, training=True)
+  eval_env = factory.make_environment(config, seed + EVAL_SEED_OFFSET,
+                                      options=getattr(env, 'options', None))
   agent = factory.make_agent(config, env, seed)
   env_description = describe_environment(env, factory.observation_keys(config))
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import torch
 
 from agents.replay import ReplayBuffer
 
@@ -35,3 +36,22 @@ def test_state_dict_round_trip_and_mismatch():
   assert clone.size == 4 and clone.index == 4
   with pytest.raises(ValueError, match='capacity 10'):
     ReplayBuffer(20, 2, (1,)).load_state_dict(buffer.state_dict())
+
+
+@pytest.mark.parametrize('action_shape,dtype', [((2,), np.float32), ((), np.int64)])
+def test_sample_returns_what_was_added(action_shape, dtype):
+  buffer = ReplayBuffer(8, 3, action_shape, action_dtype=dtype)
+  for i in range(8):
+    buffer.add(np.full(3, i), np.full(action_shape, i, dtype), 10 * i, i / 8,
+               np.full(3, -i))
+  obs, action, reward, discount, next_obs = buffer.sample(16, np.random.RandomState(1))
+  i = obs[:, 0].long()
+  assert action.dtype == (torch.int64 if dtype == np.int64 else torch.float32)
+  assert action.shape == (16,) + action_shape
+  np.testing.assert_array_equal(action.reshape(16, -1)[:, 0].numpy(), i.numpy())
+  np.testing.assert_array_equal(reward.numpy(), 10 * i.numpy())
+  np.testing.assert_allclose(discount.numpy(), i.numpy() / 8)
+  np.testing.assert_array_equal(next_obs.numpy(), -obs.numpy())
+  clone = ReplayBuffer(8, 3, action_shape, action_dtype=dtype)
+  clone.load_state_dict(buffer.state_dict())
+  np.testing.assert_array_equal(clone.rows, buffer.rows)

@@ -6,6 +6,8 @@ meta step = 10 env steps by default). Relative checkpoint paths are taken
 from the repository root when they do not exist from the working directory.
 """
 
+import ml_collections
+
 from launch.configs import dqn
 
 
@@ -31,6 +33,21 @@ def get_config():
   # k > 0: the meta-controller may interrupt the running option every k
   # low-level steps (agents/options.py); 0: options run their N steps.
   config.interrupt_every = 0
+  # Fine-tuning the options while the meta-controller learns: each option's
+  # DDPG learner (warm-started from its checkpoint) trains on the low-level
+  # transitions of the steps it runs, with the course's reward.
+  config.finetune = ml_collections.ConfigDict(dict(
+      enabled=False,
+      actor_lr=1e-4,
+      critic_lr=1e-4,
+      batch_size=256,
+      replay_capacity=300_000,
+      learning_starts=2_000,      # an option's transitions before its first update
+      # Critic-only updates before the actor follows: a primitive's critic
+      # learned its own reward (a jump's), not the course's.
+      critic_warmup=5_000,
+      explore=True,               # the option's own exploration (parameter noise)
+  ))
   return config
 
 

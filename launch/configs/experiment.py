@@ -23,6 +23,10 @@ def get_config(task_name='run', agent_name='ddpg'):
       checkpoint_every=10_000,
       log_every=5_000,
       torch_threads=1,
+      # float32 matmuls: 'highest' (true fp32), 'high' or 'medium' (bf16 inputs,
+      # fp32 accumulate, on CPUs with bf16 matrix units); see torch's
+      # set_float32_matmul_precision.
+      matmul_precision='highest',
   ))
   config.update(agent_module.experiment_overrides())
   return config
