@@ -1,17 +1,23 @@
 """The meta-controller on the shipped primitives: out of the box, and learning."""
 
 import os
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
+import torch
 
 import hier_composer
 from agents.dqn import DQN
 from agents.options import Option
 from agents.options import OptionEnvironment
+from agents import checkpoint
 from launch import evaluation
+from launch import experiment
+from launch import factory
 from launch.configs import dqn_meta
 from launch.configs import experiment as experiment_config
 from tests.test_dqn import _train
@@ -66,3 +72,105 @@ def test_dqn_learns_to_pick_the_running_option_on_flat_ground():
   always_jump = np.mean(evaluation.evaluate(meta_env(1), _Always(1), 3)['returns'])
   assert always_run > always_jump + 100
   assert learned >= 0.9 * always_run, (learned, always_run, always_jump)
+
+
+def _finetune_config(steps):
+  config = experiment_config.get_config('obstacles', 'dqn_meta')
+  config.task.time_limit = 5.0                     # 100 env steps: 10 meta steps
+  config.update(total_steps=steps, eval_every=steps, checkpoint_every=30,
+                eval_episodes=1, log_every=steps)
+  config.agent.update(learning_starts=20, batch_size=16, hidden_sizes=(32, 32))
+  config.agent.finetune.update(enabled=True, learning_starts=64, batch_size=32,
+                               critic_warmup=40, replay_capacity=2_000)
+  return config
+
+
+def _weights(module):
+  return {k: v.clone() for k, v in module.state_dict().items()}
+
+
+def test_finetuning_trains_the_options_and_the_checkpoint_carries_them(tmp_path):
+  experiment.run_experiment(_finetune_config(60), tmp_path / 'a')
+  path = tmp_path / 'a' / 'checkpoint.pt'
+  saved = checkpoint.load(path)['state']['options']
+  assert sorted(saved) == ['jump_far', 'jump_high', 'run']
+  # Every low-level step of training went to the option that ran it.
+  assert sum(s['steps'] for s in saved.values()) == 600
+  agent, env, _ = evaluation.load_agent(path)
+  trained = 0
+  for option in env.options:
+    assert option.policy is option.learner.actor      # acts with the learner's weights
+    shipped = checkpoint.load(option.path)['state']
+    state = saved[option.name]
+    for key, value in state['actor'].items():
+      assert torch.equal(option.policy.state_dict()[key], value)
+    if state['updates'] > option.finetune.critic_warmup:
+      trained += 1
+      assert any(not torch.equal(shipped['actor'][k], v) for k, v in state['actor'].items())
+      assert any(not torch.equal(shipped['critic'][k], v) for k, v in state['critic'].items())
+  assert trained >= 1
+  assert agent.options == env.options
+
+
+def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_path):
+  flags = ['--task=obstacles', '--agent=dqn_meta', '--config.task.time_limit=5.0',
+           '--config.total_steps=90', '--config.checkpoint_every=30',
+           '--config.eval_every=90', '--config.eval_episodes=1',
+           '--config.agent.learning_starts=20', '--config.agent.batch_size=16',
+           '--config.agent.hidden_sizes=(32, 32)', '--config.agent.finetune.enabled=True',
+           '--config.agent.finetune.learning_starts=64',
+           '--config.agent.finetune.batch_size=32', '--config.agent.finetune.critic_warmup=40',
+           '--config.agent.finetune.replay_capacity=2000']
+
+  def train(workdir, *extra):
+    return subprocess.Popen([sys.executable, os.path.join(ROOT, 'launch', 'train.py'),
+                             *flags, f'--workdir={workdir}', *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+  reference, killed = tmp_path / 'reference', tmp_path / 'killed'
+  assert train(reference).wait(timeout=300) == 0
+  process = train(killed)
+  deadline = time.time() + 300
+  while not (killed / experiment.CHECKPOINT).exists() and time.time() < deadline:
+    time.sleep(0.02)
+  process.send_signal(signal.SIGKILL)
+  process.wait(timeout=60)
+  assert not (killed / experiment.RESULT).exists(), 'the run finished before the kill'
+  assert train(killed, '--resume').wait(timeout=300) == 0
+  whole = checkpoint.load(reference / experiment.CHECKPOINT)['state']
+  split = checkpoint.load(killed / experiment.CHECKPOINT)['state']
+  for key, value in whole['q'].items():
+    assert torch.equal(split['q'][key], value), key
+  for name, state in whole['options'].items():
+    assert state['steps'] == split['options'][name]['steps']
+    for part in ('actor', 'critic'):
+      for key, value in state[part].items():
+        assert torch.equal(split['options'][name][part][key], value), (name, part, key)
+
+
+def test_evaluation_neither_explores_nor_learns_with_the_shared_options():
+  config = _finetune_config(10)
+  env = factory.make_environment(config, 0, training=True)
+  eval_env = factory.make_environment(config, 1, options=env.options)
+  assert eval_env.options == env.options
+  ts = eval_env.reset()
+  first = [eval_env.step(0).reward for _ in range(3)]
+  assert all(o.learner.steps == 0 for o in env.options)
+  twin = factory.make_environment(config, 1, options=env.options)
+  twin.reset()
+  assert [twin.step(0).reward for _ in range(3)] == first     # deterministic
+  env.reset()
+  env.step(0)
+  assert env.options[0].learner.steps == 10
+  del ts
+
+
+def test_a_finetuned_checkpoint_does_not_load_into_frozen_options(tmp_path):
+  experiment.run_experiment(_finetune_config(30), tmp_path / 'a')
+  config = _finetune_config(30)
+  config.agent.finetune.enabled = False
+  env = factory.make_environment(config, 0)
+  agent = factory.make_agent(config, env, 0)
+  state = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']
+  with pytest.raises(ValueError, match='fine-tuned options'):
+    agent.load_state_dict(state)
