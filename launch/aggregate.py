@@ -1,6 +1,7 @@
 r"""Collects a sweep's evaluations into tables and learning curves.
 
     python launch/aggregate.py --dir=runs/table1 --out=docs/table1
+    python launch/aggregate.py --dir=runs/table1 --dir=runs/finetune --out=docs/all
 
 Writes <out>.md (per method and evaluation layout: episode mean and std as
 in the report, the interquartile mean of the runs' mean returns with a 95%
@@ -8,8 +9,9 @@ stratified-bootstrap confidence interval, the task's metrics, and the
 probability of improvement between methods) and <out>_curves.png
 (evaluation return vs env steps, mean over seeds with a 95% bootstrap band).
 
-A method is an agent and the layout it was trained on; the evaluation
-layouts are the run's own (result.json) and its eval_<layout>.json files.
+A method is an agent, its variant (fine-tuned or interruptible options)
+and the layout it was trained on; the evaluation layouts are the run's
+eval_<layout>.json files. Several --dir flags pool their runs into one table.
 """
 
 import argparse
@@ -29,20 +31,42 @@ METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
 
 
-def collect(sweep_dir):
-  """{(method, eval layout): [run summaries]} from a sweep folder."""
+def _agent_config(run_dir):
+  path = os.path.join(run_dir, 'config.json')
+  if not os.path.exists(path):
+    return {}
+  with open(path) as f:
+    return json.load(f)['agent']
+
+
+def method_name(run_dir, spec):
+  """E.g. 'dqn_meta+finetune (trained on train)'."""
+  agent = _agent_config(run_dir)
+  name = spec['agent']
+  if agent.get('finetune', {}).get('enabled'):
+    name += '+finetune'
+  if agent.get('interrupt_every'):
+    name += f"+interrupt{agent['interrupt_every']}"
+  return f"{name} (trained on {spec['layout']})" if spec['layout'] else name
+
+
+def collect(sweep_dirs):
+  """{(method, eval layout): [run summaries]} from sweep folders."""
+  if isinstance(sweep_dirs, (str, os.PathLike)):
+    sweep_dirs = [sweep_dirs]
   groups = collections.defaultdict(list)
-  for spec_path in sorted(glob.glob(os.path.join(sweep_dir, '*', 'run.json'))):
+  spec_paths = sorted(p for d in sweep_dirs for p in glob.glob(os.path.join(d, '*', 'run.json')))
+  for spec_path in spec_paths:
     run_dir = os.path.dirname(spec_path)
     with open(spec_path) as f:
       spec = json.load(f)
-    method = f"{spec['agent']} (trained on {spec['layout']})" if spec['layout'] else spec['agent']
+    method = method_name(run_dir, spec)
     for path in sorted(glob.glob(os.path.join(run_dir, 'eval_*.json'))):
       layout = os.path.basename(path)[len('eval_'):-len('.json')]
       with open(path) as f:
         groups[(method, layout)].append(dict(json.load(f), run=run_dir))
   if not groups:
-    raise ValueError(f'{sweep_dir}: no finished runs with eval_<layout>.json files')
+    raise ValueError(f'{", ".join(sweep_dirs)}: no finished runs with eval_<layout>.json files')
   return groups
 
 
@@ -89,12 +113,8 @@ def table(groups):
 
 def env_steps_per_agent_step(run_dir):
   """Low-level env steps per agent step: N for the meta-controller, else 1."""
-  path = os.path.join(run_dir, 'config.json')
-  if not os.path.exists(path):
-    return 1
-  with open(path) as f:
-    agent = json.load(f)['agent']
-  if agent['name'] != 'dqn_meta':
+  agent = _agent_config(run_dir)
+  if agent.get('name') != 'dqn_meta':
     return 1
   return agent.get('interrupt_every') or agent['steps_per_option']
 
@@ -128,10 +148,12 @@ def curves(groups, out):
 
 
 def archive(sweep_dir, out_dir):
-  """Copies each run's small result files (no checkpoints) for committing."""
+  """Copies each run's small result files (no checkpoints) for committing,
+  to <out_dir>/<sweep folder name>/<run>."""
+  sweep_name = os.path.basename(os.path.normpath(sweep_dir))
   for spec_path in sorted(glob.glob(os.path.join(sweep_dir, '*', 'run.json'))):
     run_dir = os.path.dirname(spec_path)
-    target = os.path.join(out_dir, os.path.basename(run_dir))
+    target = os.path.join(out_dir, sweep_name, os.path.basename(run_dir))
     os.makedirs(target, exist_ok=True)
     names = list(SMALL_FILES) + [os.path.basename(p) for p in
                                  glob.glob(os.path.join(run_dir, 'eval_*.json'))]
@@ -142,12 +164,15 @@ def archive(sweep_dir, out_dir):
 
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-  parser.add_argument('--dir', required=True)
+  parser.add_argument('--dir', required=True, action='append',
+                      help='a sweep folder; repeat to pool several')
   parser.add_argument('--out', required=True, help='output path without extension')
-  parser.add_argument('--archive', help='also copy the runs\' small files here')
+  parser.add_argument('--archive', help='also copy the runs\' small files to '
+                      '<archive>/<sweep folder name>/')
   args = parser.parse_args()
   if args.archive:
-    archive(args.dir, args.archive)
+    for sweep_dir in args.dir:
+      archive(sweep_dir, args.archive)
   try:
     groups = collect(args.dir)
   except ValueError as e:
