@@ -66,7 +66,7 @@ def collect(sweep_dirs):
       with open(path) as f:
         groups[(method, layout)].append(dict(json.load(f), run=run_dir))
   if not groups:
-    raise ValueError(f'{", ".join(sweep_dirs)}: no finished runs with eval_<layout>.json files')
+    raise ValueError(f'{", ".join(map(os.fspath, sweep_dirs))}: no finished runs with eval_<layout>.json files')
   return groups
 
 
