@@ -24,9 +24,10 @@ def get_config(task_name='run', agent_name='ddpg'):
       log_every=5_000,
       torch_threads=1,
       # float32 matmuls: 'highest' (true fp32), 'high' or 'medium' (bf16 inputs,
-      # fp32 accumulate, on CPUs with bf16 matrix units); see torch's
-      # set_float32_matmul_precision.
-      matmul_precision='highest',
+      # fp32 accumulate, where the CPU has bf16 matrix units, else fp32); see
+      # torch's set_float32_matmul_precision. 'medium' trains DDPG 10-15%
+      # faster here and learned as well (docs/precision.md).
+      matmul_precision='medium',
   ))
   config.update(agent_module.experiment_overrides())
   return config

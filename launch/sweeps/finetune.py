@@ -12,6 +12,7 @@ def get_sweep():
       grid={'seed': [0, 1, 2, 3, 4]},
       overrides={
           'total_steps': 10_000, 'eval_every': 2_000, 'checkpoint_every': 2_000,
+          'matmul_precision': 'highest',    # as the Table 1 runs
           'task': {'layout': 'train'},
           'agent': {'finetune': {'enabled': True}},
       },

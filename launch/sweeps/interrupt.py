@@ -12,6 +12,7 @@ def get_sweep():
       grid={'seed': [0, 1, 2, 3, 4]},
       overrides={
           'total_steps': 40_000, 'eval_every': 4_000, 'checkpoint_every': 4_000,
+          'matmul_precision': 'highest',    # as the Table 1 runs
           'task': {'layout': 'train'},
           'agent': {'interrupt_every': 5},
       },

@@ -14,7 +14,8 @@ def get_sweep():
           'task': {'layout': ['train', 'random']},
           'seed': [0, 1, 2, 3, 4],
       },
-      overrides={},
+      # fp32 matmuls: the runs made before the default became 'medium'.
+      overrides={'matmul_precision': 'highest'},
       evaluate_on=('train', 'shifted'),
       evaluate_episodes=100,
       cpus=1,
