@@ -144,6 +144,9 @@ class OptionEnvironment(dm_env.Environment):
     self._option_discount = float(option_discount)
     self._interrupt_every = int(interrupt_every)
     self._learn = bool(learn)
+    # Called with the wrapped environment after each of its steps (e.g. to
+    # render every env step of a meta step).
+    self.on_low_level_step = None
     self._timestep = None
     self._active = None     # index of the running option (interruptible mode)
     self._elapsed = 0       # its low-level steps so far
@@ -209,6 +212,8 @@ class OptionEnvironment(dm_env.Environment):
       low_level_action = option.act(previous.observation, explore=self._learn)
       self._timestep = self._env.step(low_level_action)
       self.low_level_steps += 1
+      if self.on_low_level_step is not None:
+        self.on_low_level_step(self._env)
       if learn:
         option.learn(Transition(previous.observation, low_level_action,
                                 self._timestep.reward, self._timestep.discount,

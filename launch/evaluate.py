@@ -29,6 +29,8 @@ flags.DEFINE_string('layout', None, 'Obstacle layout: train, shifted or random.'
 flags.DEFINE_string('json', None, 'Write the results here as JSON.')
 flags.DEFINE_string('gif', None, 'Write a GIF of the first episode here.')
 flags.DEFINE_integer('gif_every', 2, 'Render every n-th control step into the GIF.')
+flags.DEFINE_float('gif_seconds', None, 'Only the first this many seconds of the episode '
+                   'go into the GIF (default: all of it).')
 
 
 def main(argv):
@@ -37,7 +39,8 @@ def main(argv):
   overrides = {'layout': f.layout} if f.layout else {}
   try:
     summary = evaluation.evaluate_checkpoint(f.checkpoint, f.episodes, f.seed, f.task, overrides,
-                                  gif=f.gif, gif_every=f.gif_every)
+                                  gif=f.gif, gif_every=f.gif_every,
+                                  gif_seconds=f.gif_seconds)
   except ValueError as e:
     sys.exit(f'error: {e}')
   for key, value in summary.items():

@@ -4,14 +4,15 @@ the export of primitives and the sweeps."""
 import json
 import os
 
-import ml_collections
 import numpy as np
 import torch
 
 from agents import checkpoint
+from agents.options import OptionEnvironment
 from agents.specs import describe_environment
 from hier_composer import render
 from launch import factory
+from launch.configs import experiment as experiment_config
 from launch.configs import tasks
 
 
@@ -63,7 +64,7 @@ def summarize(result):
 def load_agent(path, task_name=None, task_overrides=None, seed=0):
   """Rebuilds the agent saved at `path` and its (possibly changed) environment."""
   payload = checkpoint.load(path)
-  config = ml_collections.ConfigDict(json.loads(payload['config']))
+  config = experiment_config.from_saved(json.loads(payload['config']))
   if task_name and task_name != config.task.name:
     config.task = tasks.get_config(task_name)
   for key, value in (task_overrides or {}).items():
@@ -82,18 +83,34 @@ def load_agent(path, task_name=None, task_overrides=None, seed=0):
 
 
 def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,
-                        gif=None, gif_every=2):
+                        gif=None, gif_every=2, gif_seconds=None):
   torch.set_num_threads(1)
   agent, env, config = load_agent(path, task_name, task_overrides, seed)
-  frames = []
+  # The GIF shows the first episode (its first `gif_seconds`, if given) at
+  # every `gif_every`-th env step, also under the option layer (whose own
+  # steps are N env steps long).
+  frames, recording = [], {'on': False, 'step': 0}
+  low_level = env.environment if isinstance(env, OptionEnvironment) else env
+  last_step = (float('inf') if gif_seconds is None
+               else gif_seconds / low_level.control_timestep())
 
-  def record(env_now, episode, t):
-    if episode == 0 and t % gif_every == 0:
+  def frame(env_now):
+    if (recording['on'] and recording['step'] % gif_every == 0
+        and recording['step'] <= last_step):
       frames.append(render.course_frame(env_now))
+    recording['step'] += 1
 
-  result = evaluate(env, agent, episodes, on_step=record if gif else None)
+  def on_step(env_now, episode, t):
+    recording['on'] = episode == 0
+    if env_now is low_level or t == 0:
+      frame(env_now)
+
+  if gif and low_level is not env:
+    env.on_low_level_step = frame
+  result = evaluate(env, agent, episodes, on_step=on_step if gif else None)
   if gif:
-    render.save_animation(frames, gif, fps=int(round(1 / (env.control_timestep() * gif_every))))
+    render.save_animation(frames, gif, fps=max(
+        1, int(round(1 / (low_level.control_timestep() * gif_every)))))
   summary = dict(summarize(result), checkpoint=os.fspath(path),
                  task=config.task.name, layout=config.task.get('layout'),
                  seed=seed, returns=result['returns'])

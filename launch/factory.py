@@ -49,8 +49,7 @@ def make_options(agent_config, env, seed):
   learner of its own seed when `finetune.enabled`."""
   if not agent_config.option_paths:
     raise ValueError('config.agent.option_paths is empty: expected checkpoint paths')
-  finetune = agent_config.get('finetune')  # absent from configs saved before it
-  finetune = finetune if finetune is not None and finetune.enabled else None
+  finetune = agent_config.finetune if agent_config.finetune.enabled else None
   return [Option(os.path.splitext(os.path.basename(path))[0], resolve_path(path),
                  env.observation_spec(), env.action_spec(), finetune, seed + i)
           for i, path in enumerate(agent_config.option_paths)]

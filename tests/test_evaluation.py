@@ -10,7 +10,9 @@ from PIL import Image
 
 from agents import checkpoint
 from launch import evaluation
+from launch import experiment
 from launch import export
+from tests.conftest import tiny_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -66,3 +68,15 @@ def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
 def test_missing_checkpoint_is_named(tmp_path):
   with pytest.raises(checkpoint.CheckpointError, match='nope.pt: no such file'):
     evaluation.evaluate_checkpoint(tmp_path / 'nope.pt', 1, seed=0)
+
+
+def test_meta_gif_shows_every_env_step_of_the_first_seconds(tmp_path):
+  config = tiny_config('obstacles', 'dqn_meta', steps=20)
+  config.agent.update(learning_starts=10, batch_size=8, hidden_sizes=(16, 16))
+  experiment.run_experiment(config, tmp_path / 'meta')
+  gif = tmp_path / 'meta.gif'
+  evaluation.evaluate_checkpoint(tmp_path / 'meta' / 'checkpoint.pt', 2, seed=0, gif=gif,
+                                 gif_every=5, gif_seconds=2.0)
+  # 2 s of 0.05 s env steps, every 5th one, plus the reset: 9 frames, though
+  # a meta step lasts 10 env steps.
+  assert Image.open(gif).n_frames == 9

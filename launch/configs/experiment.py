@@ -31,3 +31,12 @@ def get_config(task_name='run', agent_name='ddpg'):
   ))
   config.update(agent_module.experiment_overrides())
   return config
+
+
+def from_saved(saved):
+  """A run's saved config (a dict) laid over today's defaults for its task
+  and agent: a run saved before a setting existed gets that setting's
+  default, which is the behaviour it was trained with."""
+  config = get_config(saved['task']['name'], saved['agent']['name'])
+  config.update(saved)
+  return config
