@@ -53,12 +53,12 @@ def _ddpg_policy(payload):
 
 def _ddpg_learner(payload, observation_spec, action_spec, finetune, seed):
   """A DDPG agent holding the checkpoint's actor, critic and targets, with
-  fresh optimizers at the fine-tuning learning rates, an empty replay and
-  randomness of its own seed."""
+  fresh optimizers at the fine-tuning learning rates, an empty replay, step
+  counters at 0 and randomness of its own seed."""
   config = ml_collections.ConfigDict(json.loads(payload['config'])).agent
   config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
                 batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
-                random_steps=0, learning_starts=0)
+                random_steps=0, learning_starts=finetune.learning_starts)
   learner = DDPG(observation_spec, action_spec, config, seed,
                  observation_keys=payload['env']['observation']['keys'])
   for name in ('actor', 'critic', 'actor_target', 'critic_target'):
@@ -115,11 +115,9 @@ class Option:
     return self.policy(torch.from_numpy(self.flatten(observation))).numpy()
 
   def learn(self, transition):
-    """Stores one low-level transition; updates once enough are stored."""
+    """Stores one low-level transition and updates; the learner itself waits
+    for `learning_starts` of its transitions (its counters start at 0)."""
     self.learner.observe(transition)
-    if self.learner.replay.size < max(self.finetune.learning_starts,
-                                      self.finetune.batch_size):
-      return {}
     return self.learner.update(
         train_actor=self.learner.updates >= self.finetune.critic_warmup)
 
