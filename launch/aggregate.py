@@ -6,8 +6,10 @@ r"""Collects a sweep's evaluations into tables and learning curves.
 Writes <out>.md (per method and evaluation layout: episode mean and std as
 in the report, the interquartile mean of the runs' mean returns with a 95%
 stratified-bootstrap confidence interval, the task's metrics, and the
-probability of improvement between methods) and <out>_curves.png
-(evaluation return vs env steps, mean over seeds with a 95% bootstrap band).
+probability of improvement between methods; then per method the env steps
+its runs took to reach each of --thresholds, with the options' pre-training
+steps beside them) and <out>_curves.png (evaluation return vs env steps,
+mean over seeds with a 95% bootstrap band).
 
 A method is an agent, its variant (fine-tuned or interruptible options)
 and the layout it was trained on; the evaluation layouts are the run's
@@ -16,6 +18,7 @@ eval_<layout>.json files. Several --dir flags pool their runs into one table.
 
 import argparse
 import collections
+import csv
 import glob
 import json
 import os
@@ -119,17 +122,66 @@ def env_steps_per_agent_step(run_dir):
   return agent.get('interrupt_every') or agent['steps_per_option']
 
 
+def env_steps_to_reach(run_dir, threshold):
+  """Env steps at the run's first evaluation (eval.csv) with a mean return of
+  at least `threshold`; None if none has."""
+  path = os.path.join(run_dir, 'eval.csv')
+  if not os.path.exists(path):
+    return None
+  with open(path) as f:
+    for row in csv.DictReader(f):
+      if float(row['return_mean']) >= threshold:
+        return int(row['step']) * env_steps_per_agent_step(run_dir)
+  return None
+
+
+def pretraining_env_steps(run_dir):
+  """Env steps that trained the run's options, from their checkpoint cards
+  (<checkpoint>.json, the path as configured): 0 without options, None when a
+  card is missing."""
+  total = 0
+  for path in _agent_config(run_dir).get('option_paths') or ():
+    card = os.path.splitext(path)[0] + '.json'
+    if not os.path.exists(card):
+      return None
+    with open(card) as f:
+      total += json.load(f)['env_steps']
+  return total
+
+
+def _runs_by_method(groups):
+  by_method = collections.defaultdict(set)
+  for (method, _), runs in groups.items():
+    by_method[method].update(r['run'] for r in runs)
+  return {method: sorted(run_dirs) for method, run_dirs in by_method.items()}
+
+
+def steps_table(groups, thresholds):
+  """Sample cost: per method and return threshold, the median over the runs
+  that reach it of the env steps they took, and how many reach it."""
+  header = ' | '.join(f'return >= {t:g}' for t in thresholds)
+  lines = [f'| method | runs | pre-training env steps | {header} |',
+           '|---|---|---|' + '---|' * len(thresholds)]
+  for method, run_dirs in sorted(_runs_by_method(groups).items()):
+    pretraining = {pretraining_env_steps(d) for d in run_dirs}
+    pretraining = (f'{pretraining.pop():,}' if len(pretraining) == 1 and None not in pretraining
+                   else 'unknown')
+    cells = []
+    for threshold in thresholds:
+      steps = [s for s in (env_steps_to_reach(d, threshold) for d in run_dirs) if s is not None]
+      reached = f'({len(steps)}/{len(run_dirs)})'
+      cells.append(f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}')
+    lines.append(f'| {method} | {len(run_dirs)} | {pretraining} | {" | ".join(cells)} |')
+  return '\n'.join(lines) + '\n'
+
+
 def curves(groups, out):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
   import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
   from launch import plot  # pylint: disable=g-import-not-at-top
-  by_method = collections.defaultdict(set)
-  for (method, _), runs in groups.items():
-    by_method[method].update(r['run'] for r in runs)
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
-  for method, run_dirs in sorted(by_method.items()):
-    run_dirs = sorted(run_dirs)
+  for method, run_dirs in sorted(_runs_by_method(groups).items()):
     grid, values = plot.seed_curves(run_dirs)
     grid = grid * env_steps_per_agent_step(run_dirs[0])
     mean = values.mean(0)
@@ -167,9 +219,15 @@ def main():
   parser.add_argument('--dir', required=True, action='append',
                       help='a sweep folder; repeat to pool several')
   parser.add_argument('--out', required=True, help='output path without extension')
+  parser.add_argument('--thresholds', default='500,1000,2000,3000',
+                      help='comma-separated returns for the env-steps-to-reach table')
   parser.add_argument('--archive', help='also copy the runs\' small files to '
                       '<archive>/<sweep folder name>/')
   args = parser.parse_args()
+  try:
+    thresholds = [float(t) for t in args.thresholds.split(',')]
+  except ValueError:
+    parser.exit(2, f'error: --thresholds={args.thresholds!r}: expected comma-separated numbers\n')
   if args.archive:
     for sweep_dir in args.dir:
       archive(sweep_dir, args.archive)
@@ -178,6 +236,10 @@ def main():
   except ValueError as e:
     parser.exit(2, f'error: {e}\n')
   markdown, _ = table(groups)
+  markdown += ('\nEnv steps to the first evaluation during training at or '
+               'above each return: median over the runs that reach it (how many do); '
+               'the pre-training steps of the options come on top.\n\n'
+               + steps_table(groups, thresholds))
   os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
   with open(f'{args.out}.md', 'w') as f:
     f.write(markdown)

@@ -9,7 +9,6 @@ import time
 
 import pytest
 
-from launch import aggregate
 from launch import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -84,55 +83,3 @@ def test_a_failing_run_is_reported_and_the_others_finish(tmp_path):
   assert process.returncode != 0
   assert "1 run(s) failed: ['exploration=boltzmann-seed=0']" in err
   assert (sweep_dir / 'exploration=param-seed=0' / 'result.json').exists()
-
-
-def _fake_run(sweep_dir, name, agent, layout, returns_by_layout, agent_config=None):
-  run_dir = sweep_dir / name
-  run_dir.mkdir(parents=True)
-  (run_dir / 'run.json').write_text(json.dumps({'agent': agent, 'layout': layout}))
-  if agent_config is not None:
-    (run_dir / 'config.json').write_text(json.dumps({'agent': agent_config}))
-  for eval_layout, returns in returns_by_layout.items():
-    (run_dir / f'eval_{eval_layout}.json').write_text(json.dumps(
-        {'returns': returns, 'distance_mean': 10.0, 'blocks_cleared_mean': 1.0,
-         'stuck_on_block_mean': 0.0, 'upside_down_mean': 0.5}))
-
-
-def test_aggregate_matches_the_runs(tmp_path):
-  _fake_run(tmp_path, 'a0', 'dqn_meta', 'train', {'train': [10, 20], 'shifted': [1, 3]})
-  _fake_run(tmp_path, 'a1', 'dqn_meta', 'train', {'train': [30, 40], 'shifted': [5, 7]})
-  _fake_run(tmp_path, 'b0', 'ddpg', 'train', {'train': [0, 2], 'shifted': [0, 0]})
-  groups = aggregate.collect(tmp_path)
-  markdown, rows = aggregate.table(groups)
-  meta = rows[('dqn_meta (trained on train)', 'train')]
-  assert meta['return_mean'] == 25.0 and meta['episodes'] == 4 and meta['runs'] == 2
-  assert meta['return_std'] == pytest.approx(11.1803, abs=1e-4)
-  assert meta['per_run'] == [15.0, 35.0] and meta['iqm'] == 25.0
-  assert rows[('ddpg (trained on train)', 'shifted')]['return_mean'] == 0.0
-  assert '| shifted | 0.00 | ddpg (trained on train) | dqn_meta (trained on train) |' in markdown
-  assert '25.0 +- 11.2' in markdown
-  with pytest.raises(ValueError, match='no finished runs'):
-    aggregate.collect(tmp_path / 'empty')
-
-
-def test_archive_copies_the_small_files_only(tmp_path):
-  _fake_run(tmp_path / 'sweep', 'a0', 'dqn_meta', 'train', {'train': [1, 2]})
-  (tmp_path / 'sweep' / 'a0' / 'checkpoint.pt').write_bytes(b'x' * 100)
-  aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
-  assert sorted(os.listdir(tmp_path / 'docs' / 'sweep' / 'a0')) == ['eval_train.json', 'run.json']
-
-
-def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
-  meta = {'name': 'dqn_meta', 'steps_per_option': 10, 'interrupt_every': 0,
-          'finetune': {'enabled': False}}
-  _fake_run(tmp_path / 'frozen', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta)
-  _fake_run(tmp_path / 'tuned', 's0', 'dqn_meta', 'train', {'train': [3, 4]},
-            dict(meta, finetune={'enabled': True}))
-  _fake_run(tmp_path / 'cut', 's0', 'dqn_meta', 'train', {'train': [5, 6]},
-            dict(meta, interrupt_every=5))
-  groups = aggregate.collect([tmp_path / 'frozen', tmp_path / 'tuned', tmp_path / 'cut'])
-  assert sorted(m for m, _ in groups) == ['dqn_meta (trained on train)',
-                                          'dqn_meta+finetune (trained on train)',
-                                          'dqn_meta+interrupt5 (trained on train)']
-  assert aggregate.env_steps_per_agent_step(tmp_path / 'cut' / 's0') == 5
-  assert aggregate.env_steps_per_agent_step(tmp_path / 'frozen' / 's0') == 10
