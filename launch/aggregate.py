@@ -18,7 +18,6 @@ eval_<layout>.json files. Several --dir flags pool their runs into one table.
 
 import argparse
 import collections
-import csv
 import glob
 import json
 import os
@@ -125,23 +124,24 @@ def env_steps_per_agent_step(run_dir):
 def env_steps_to_reach(run_dir, threshold):
   """Env steps at the run's first evaluation (eval.csv) with a mean return of
   at least `threshold`; None if none has."""
-  path = os.path.join(run_dir, 'eval.csv')
-  if not os.path.exists(path):
+  from launch import plot  # pylint: disable=g-import-not-at-top
+  if not os.path.exists(os.path.join(run_dir, 'eval.csv')):
     return None
-  with open(path) as f:
-    for row in csv.DictReader(f):
-      if float(row['return_mean']) >= threshold:
-        return int(row['step']) * env_steps_per_agent_step(run_dir)
-  return None
+  steps, returns = plot.read_curve(run_dir)
+  reached = np.flatnonzero(returns >= threshold)
+  if not reached.size:
+    return None
+  return int(steps[reached[0]]) * env_steps_per_agent_step(run_dir)
 
 
 def pretraining_env_steps(run_dir):
   """Env steps that trained the run's options, from their checkpoint cards
-  (<checkpoint>.json, the path as configured): 0 without options, None when a
-  card is missing."""
+  (<checkpoint>.json, found as the options find their checkpoints): 0
+  without options, None when a card is missing."""
+  from launch import factory  # pylint: disable=g-import-not-at-top
   total = 0
   for path in _agent_config(run_dir).get('option_paths') or ():
-    card = os.path.splitext(path)[0] + '.json'
+    card = factory.resolve_path(os.path.splitext(path)[0] + '.json')
     if not os.path.exists(card):
       return None
     with open(card) as f:
