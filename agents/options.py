@@ -23,6 +23,12 @@ continue (up to steps_per_option steps in all), choosing another interrupts
 it. The observation then also carries `option/active` (one-hot of the
 running option) and `option/elapsed` (the fraction of steps_per_option it
 has run), so the meta-controller can tell continuing from starting.
+
+`episode_metrics()` adds, to the wrapped task's, how the episode used the
+options: the fraction of low-level steps each ran (`usage/<name>`), the
+fraction of meta steps that switched to another option, and how many of the
+task's flips (if it counts them) began in a meta step that switched: a
+primitive started in another's gait is off its training distribution.
 """
 
 import json
@@ -149,6 +155,8 @@ class OptionEnvironment(dm_env.Environment):
     self._active = None     # index of the running option (interruptible mode)
     self._elapsed = 0       # its low-level steps so far
     self.low_level_steps = 0
+    self._usage = self._previous = None
+    self._meta_steps = self._switches = self._flips_at_switch = 0
 
   @property
   def options(self):
@@ -187,10 +195,29 @@ class OptionEnvironment(dm_env.Environment):
         'option/active': active,
         'option/elapsed': np.array([self._elapsed / self._steps_per_option], np.float32)})
 
+  def _flips(self):
+    return getattr(getattr(self._env, 'task', None), 'flips', None)
+
   def reset(self):
     self._timestep = self._env.reset()
     self._active, self._elapsed = None, 0
+    self._usage = np.zeros(len(self._options), dtype=np.int64)
+    self._previous = None
+    self._meta_steps = self._switches = self._flips_at_switch = 0
     return dm_env.restart(self._observation())
+
+  def episode_metrics(self):
+    """The wrapped task's metrics of this episode and its option usage."""
+    task = getattr(self._env, 'task', None)
+    metrics = (dict(task.episode_metrics(self._env.physics))
+               if hasattr(task, 'episode_metrics') else {})
+    total = max(int(self._usage.sum()), 1)
+    for option, steps in zip(self._options, self._usage):
+      metrics[f'usage/{option.name}'] = steps / total
+    metrics['switch_fraction'] = self._switches / max(self._meta_steps, 1)
+    if self._flips() is not None:
+      metrics['flips_at_switch'] = self._flips_at_switch
+    return metrics
 
   def step(self, action):
     if self._timestep is None or self._timestep.last():
@@ -203,6 +230,11 @@ class OptionEnvironment(dm_env.Environment):
       steps = min(self._interrupt_every, self._steps_per_option - self._elapsed)
       self._elapsed += steps
     option = self._options[action]
+    switched = self._previous is not None and action != self._previous
+    self._previous = action
+    self._meta_steps += 1
+    self._switches += switched
+    flips_before = self._flips()
     learn = self._learn and option.learner is not None
     total, scale, discount = 0.0, 1.0, 1.0
     for _ in range(steps):
@@ -216,11 +248,14 @@ class OptionEnvironment(dm_env.Environment):
         option.learn(Transition(previous.observation, low_level_action,
                                 self._timestep.reward, self._timestep.discount,
                                 self._timestep.observation, self._timestep.last()))
+      self._usage[action] += 1
       total += scale * self._timestep.reward
       discount *= self._timestep.discount
       scale *= self._option_discount * self._timestep.discount
       if self._timestep.last():
         break
+    if switched and flips_before is not None:
+      self._flips_at_switch += self._flips() - flips_before
     step_type = dm_env.StepType.LAST if self._timestep.last() else dm_env.StepType.MID
     return dm_env.TimeStep(step_type, total, discount, self._observation())
 

@@ -56,6 +56,7 @@ TASK_DEFAULTS = {
         max_obstacle_distance=20.0,
         stuck_window=2.0,        # seconds without stuck_distance of progress
         stuck_distance=0.5,
+        near_block_distance=2.0,  # a flip this close to a block is "near" one
     ),
 }
 
@@ -136,7 +137,8 @@ def load(task_name, **kwargs):
         walker, arena,
         max_obstacle_distance=settings['max_obstacle_distance'],
         stuck_window=settings['stuck_window'],
-        stuck_distance=settings['stuck_distance'], **task_kwargs)
+        stuck_distance=settings['stuck_distance'],
+        near_block_distance=settings['near_block_distance'], **task_kwargs)
   else:
     task = Locomotion(walker, arena, **task_kwargs)
   # Composer compares the accumulated physics time with the limit: stop half

@@ -17,7 +17,10 @@ from launch.configs import tasks
 
 
 def episode_metrics(env):
-  """The task's per-episode metrics, reached through any wrapper."""
+  """The episode's metrics: the environment's own (the option layer adds its
+  option usage to the task's), else the task's."""
+  if hasattr(env, 'episode_metrics'):
+    return env.episode_metrics()
   task = getattr(env, 'task', None)
   if task is None or not hasattr(task, 'episode_metrics'):
     return {}

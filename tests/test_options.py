@@ -136,3 +136,29 @@ def test_interruptible_options_continue_or_switch_every_k_steps(tiny_ddpg_run):
   assert meta.low_level_steps == 4 + 4 + 2 + 4 + 4 + 4
   with pytest.raises(ValueError, match='interrupt_every=10'):
     OptionEnvironment(env, _options(tiny_ddpg_run, env), 10, interrupt_every=10)
+
+
+def test_episode_metrics_report_option_usage_switches_and_flips_at_switches(tiny_ddpg_run):
+  env = hier_composer.load('obstacles', random_state=0, reset_noise_scale=0.0)
+  meta = OptionEnvironment(env, _options(tiny_ddpg_run, env), steps_per_option=10)
+  flip_at = {23, 45}   # low-level steps: in meta step 3 (a switch), in 5 (none)
+
+  def turn_over(low_level):
+    if meta.low_level_steps in flip_at:
+      low_level.physics.data.qpos[1:3] = 1.0, np.pi
+    elif meta.low_level_steps in {s + 3 for s in flip_at}:
+      low_level.physics.data.qpos[1:3] = 1.0, 0.0   # upright again
+    low_level.physics.forward()
+
+  meta.on_low_level_step = turn_over
+  meta.reset()
+  for action in (0, 0, 1, 1, 1):
+    meta.step(action)
+  metrics = meta.episode_metrics()
+  assert metrics['usage/o0'] == pytest.approx(0.4)
+  assert metrics['usage/o1'] == pytest.approx(0.6)
+  assert metrics['switch_fraction'] == pytest.approx(1 / 5)
+  assert metrics['flips'] == 2 and metrics['flips_at_switch'] == 1
+  assert 'blocks_cleared' in metrics   # the task's own metrics come along
+  meta.reset()
+  assert meta.episode_metrics()['switch_fraction'] == 0.0

@@ -205,3 +205,41 @@ def test_gait_metrics():
   assert metrics["peak_height"] > 1.6
   assert metrics['upright_fraction'] == 1.0
   assert metrics["mean_speed"] == pytest.approx(metrics["distance"] / 1.0)
+
+
+def _set_pitch(env, pitch, height=1.0):
+  """Puts the torso in the air at `pitch` (pi: upside down)."""
+  env.physics.data.qpos[1:3] = height, pitch
+  env.physics.forward()
+
+
+def test_flips_count_each_turn_from_upright_to_upside_down():
+  env = hier_composer.load('run', random_state=0, reset_noise_scale=0.0)
+  env.reset()
+  for pitch in (np.pi, np.pi, 0.0, np.pi):   # flip, stay, recover, flip again
+    _set_pitch(env, pitch)
+    env.step(np.zeros(6))
+  assert env.task.flips == 2
+  assert env.task.episode_metrics(env.physics)['flips'] == 2
+  env.reset()
+  assert env.task.flips == 0
+
+
+def test_flips_near_block_counts_only_flips_close_to_a_block():
+  env = hier_composer.load('obstacles', num_blocks=1, random_state=0,
+                           reset_noise_scale=0.0, near_block_distance=2.0)
+  env.reset()
+  env.task.arena.set_layout(
+      env.physics, Layout(np.array([10.0]), np.array([1.0]), np.array([0.3])))  # 10-11 m
+  for com_x, near in ((2.0, False), (8.5, True), (10.5, True), (12.5, True), (20.0, False)):
+    _set_pitch(env, 0.0)
+    env.step(np.zeros(6))
+    _set_pitch(env, np.pi)
+    _place(env, com_x)
+    flips_near = env.task.episode_metrics(env.physics)['flips_near_block']
+    env.step(np.zeros(6))
+    metrics = env.task.episode_metrics(env.physics)
+    assert metrics['flips_near_block'] == flips_near + near, com_x
+  assert metrics['flips'] == 5 and metrics['flips_near_block'] == 3
+  # 10 steps: each flip and the upright step after it at the same place.
+  assert metrics['near_block_fraction'] == pytest.approx(6 / 10)

@@ -84,8 +84,9 @@ class Locomotion(composer.Task):
     physics.forward()  # derived quantities (xpos, xipos) for what follows
     self._x_start = self._x_before = self.torso_x(physics)
     self._reward = 0.0
-    self._gait = {'steps': 0, 'upright': 0, 'airborne': 0,
+    self._gait = {'steps': 0, 'upright': 0, 'airborne': 0, 'flips': 0,
                   'peak_height': float(self._walker.torso_height(physics))}
+    self._upside_down = bool(self._walker.is_upside_down(physics))
 
   def torso_x(self, physics):
     return float(self._walker.root_qpos(physics)[0])
@@ -101,7 +102,10 @@ class Locomotion(composer.Task):
   def after_step(self, physics, random_state):
     gait = self._gait
     gait['steps'] += 1
-    gait['upright'] += not self._walker.is_upside_down(physics)
+    upside_down = bool(self._walker.is_upside_down(physics))
+    gait['upright'] += not upside_down
+    gait['flips'] += upside_down and not self._upside_down
+    self._upside_down = upside_down
     gait['airborne'] += physics.data.ncon == 0  # touching nothing at all
     gait['peak_height'] = max(gait['peak_height'],
                               float(self._walker.torso_height(physics)))
@@ -125,6 +129,12 @@ class Locomotion(composer.Task):
         'control': float(np.dot(self._action, self._action)),
     }
 
+  @property
+  def flips(self):
+    """Turns from upright to upside down so far this episode; read live
+    (e.g. by the option layer, to tell which options flip the walker)."""
+    return self._gait['flips']
+
   def get_reward(self, physics):
     return self._reward
 
@@ -132,8 +142,10 @@ class Locomotion(composer.Task):
     """Per-episode figures beside the return; read at the episode's end.
 
     distance: forward progress of the torso; mean_speed: distance per second;
-    upside_down: at the end; upright_fraction, airborne_fraction (no contact
-    at all): over the control steps; peak_height: of the torso.
+    upside_down: at the end; flips: turns from upright to upside down (an
+    episode may flip, recover and flip again); upright_fraction,
+    airborne_fraction (no contact at all): over the control steps;
+    peak_height: of the torso.
     """
     gait = self._gait
     steps = max(gait['steps'], 1)
@@ -141,6 +153,7 @@ class Locomotion(composer.Task):
     return {'distance': distance,
             'mean_speed': distance / (steps * self.control_timestep),
             'upside_down': bool(self._walker.is_upside_down(physics)),
+            'flips': gait['flips'],
             'upright_fraction': gait['upright'] / steps,
             'airborne_fraction': gait['airborne'] / steps,
             'peak_height': gait['peak_height']}

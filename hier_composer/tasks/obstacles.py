@@ -5,6 +5,14 @@ observation adds, to the walker's proprioception, the horizontal distance
 from the torso's center of mass to the nearest block not yet passed (zero
 while above it) and that block's height; past the last block they read
 `max_obstacle_distance` and 0.
+
+Beside the flat-ground metrics an episode reports the blocks cleared,
+whether it ended stuck on a block, how many of its flips began within
+`near_block_distance` of a block (in front of, on or just past one) and
+the fraction of its steps spent that close to one (the base rate those
+flips compare with). The primitives, trained on flat ground, flip at blocks
+far more than the baseline; with the option layer's count of flips at
+switches of primitive, this tells the two causes apart.
 """
 
 import collections
@@ -20,11 +28,14 @@ class ObstacleCourse(Locomotion):
   """Run as far as possible through a course of blocks."""
 
   def __init__(self, walker, arena, max_obstacle_distance=20.0,
-               stuck_window=2.0, stuck_distance=0.5, **kwargs):
+               stuck_window=2.0, stuck_distance=0.5, near_block_distance=2.0,
+               **kwargs):
     super().__init__(walker, arena, **kwargs)
     self._max_obstacle_distance = float(max_obstacle_distance)
     self._stuck_window = float(stuck_window)
     self._stuck_distance = float(stuck_distance)
+    self._near_block_distance = float(near_block_distance)
+    self._flips_near_block = self._steps_near_block = 0
     self._recent_x = collections.deque()
     self._nearest = np.array([self._max_obstacle_distance, 0.0])
     # Both read the value computed once per control step (after_step).
@@ -58,11 +69,26 @@ class ObstacleCourse(Locomotion):
     window_steps = max(1, int(round(self._stuck_window / self.control_timestep)))
     self._recent_x = collections.deque(maxlen=window_steps + 1)
     self._recent_x.append(self.torso_com_x(physics))
+    self._flips_near_block = self._steps_near_block = 0
 
   def after_step(self, physics, random_state):
+    flips = self.flips
     super().after_step(physics, random_state)
     self._nearest = self.nearest_obstacle(physics)
     self._recent_x.append(self.torso_com_x(physics))
+    near = self.distance_to_block(physics) <= self._near_block_distance
+    self._steps_near_block += near
+    self._flips_near_block += near and self.flips > flips
+
+  def distance_to_block(self, physics):
+    """Horizontal distance from the torso's center of mass to the closest
+    block, ahead or behind (0 over one; inf without blocks)."""
+    layout = self._arena.layout
+    x = self.torso_com_x(physics)
+    i = int(np.searchsorted(layout.back, x, side='right'))  # the block ahead or below
+    ahead = max(layout.front[i] - x, 0.0) if i < layout.num_blocks else np.inf
+    behind = x - layout.back[i - 1] if i > 0 else np.inf
+    return float(min(ahead, behind))
 
   def is_over_block(self, physics):
     layout = self._arena.layout
@@ -80,4 +106,6 @@ class ObstacleCourse(Locomotion):
     metrics['blocks_cleared'] = int(
         np.sum(self._arena.layout.back < self.torso_com_x(physics)))
     metrics['stuck_on_block'] = self.is_stuck_on_block(physics)
+    metrics['flips_near_block'] = self._flips_near_block
+    metrics['near_block_fraction'] = self._steps_near_block / max(self._gait['steps'], 1)
     return metrics
