@@ -8,7 +8,9 @@ in the report, the interquartile mean of the runs' mean returns with a 95%
 stratified-bootstrap confidence interval, the task's metrics, and the
 probability of improvement between methods; then per method the env steps
 its runs took to reach each of --thresholds, with the options' pre-training
-steps beside them) and <out>_curves.png (evaluation return vs env steps,
+steps beside them; then, for evaluations that counted them, where the
+flips happen: near a block, at a switch of option, with the base rates and
+the options' usage) and <out>_curves.png (evaluation return vs env steps,
 mean over seeds with a 95% bootstrap band).
 
 A method is an agent, its variant (fine-tuned or interruptible options)
@@ -111,6 +113,32 @@ def table(groups):
           lines.append(f'| {layout} | {stats.probability_of_improvement(x, y):.2f} | '
                        f'{a} | {b} | [{low:.2f}, {high:.2f}] |')
   return '\n'.join(lines) + '\n', rows
+
+
+def flips_table(groups):
+  """Where episodes turn upside down, per method and evaluation layout, for
+  groups whose evaluations counted flips (older ones did not). A share of
+  flips above its base rate (the share of steps near a block, of meta steps
+  that switched option) points at that cause."""
+  lines = ['| method | eval layout | flips per episode | flips near a block '
+           '[steps near a block] | flips at an option switch [meta steps that switched] | '
+           'option usage (share of env steps) |',
+           '|---|---|---|---|---|---|']
+  for (method, layout), runs in sorted(groups.items()):
+    if not all('flips_mean' in r for r in runs):
+      continue
+    mean = lambda key: float(np.mean([r[key] for r in runs]))  # pylint: disable=cell-var-from-loop
+    flips = mean('flips_mean')
+    share = lambda key: f'{mean(key) / flips:.2f}' if flips else '-'  # pylint: disable=cell-var-from-loop
+    near = f"{share('flips_near_block_mean')} [{mean('near_block_fraction_mean'):.2f}]"
+    switch, usage = '-', '-'
+    if all('switch_fraction_mean' in r for r in runs):
+      switch = f"{share('flips_at_switch_mean')} [{mean('switch_fraction_mean'):.2f}]"
+      names = [k[len('usage/'):-len('_mean')] for k in runs[0]
+               if k.startswith('usage/') and k.endswith('_mean')]
+      usage = ', '.join(f"{n} {mean(f'usage/{n}_mean'):.2f}" for n in names)
+    lines.append(f'| {method} | {layout} | {flips:.2f} | {near} | {switch} | {usage} |')
+  return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
 def env_steps_per_agent_step(run_dir):
@@ -240,6 +268,10 @@ def main():
                'above each return: median over the runs that reach it (how many do); '
                'the pre-training steps of the options come on top.\n\n'
                + steps_table(groups, thresholds))
+  flips = flips_table(groups)
+  if flips:
+    markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '
+                 'the base rates in brackets):\n\n' + flips)
   os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
   with open(f'{args.out}.md', 'w') as f:
     f.write(markdown)

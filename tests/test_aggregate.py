@@ -90,3 +90,21 @@ def test_env_steps_to_reach_counts_low_level_steps_and_pretraining(tmp_path, mon
   assert '| dqn_meta (trained on train) | 2 | 3,500 | 2,500 (2/2) | not reached (0/2) |' in markdown
   (tmp_path / 'checkpoints' / 'b.json').unlink()
   assert aggregate.pretraining_env_steps(run) is None
+
+
+def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
+  _fake_run(tmp_path / 'old', 'd0', 'ddpg', 'train', {'train': [1]})  # no flip counts
+  for name, flips, near, at_switch in (('m0', 1.0, 0.5, 0.25), ('m1', 3.0, 1.5, 0.75)):
+    _fake_run(tmp_path / 'new', name, 'dqn_meta', 'train', {'train': [1]})
+    path = tmp_path / 'new' / name / 'eval_train.json'
+    record = json.loads(path.read_text())
+    record.update({'flips_mean': flips, 'flips_near_block_mean': near,
+                   'near_block_fraction_mean': 0.2, 'flips_at_switch_mean': at_switch,
+                   'switch_fraction_mean': 0.4, 'usage/run_mean': 0.75,
+                   'usage/jump_mean': 0.25})
+    path.write_text(json.dumps(record))
+  markdown = aggregate.flips_table(aggregate.collect([tmp_path / 'old', tmp_path / 'new']))
+  assert markdown.splitlines()[2:] == [
+      '| dqn_meta (trained on train) | train | 2.00 | 0.50 [0.20] | 0.25 [0.40] | '
+      'run 0.75, jump 0.25 |']
+  assert aggregate.flips_table(aggregate.collect(tmp_path / 'old')) == ''
