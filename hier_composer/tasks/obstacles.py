@@ -54,13 +54,23 @@ class ObstacleCourse(Locomotion):
 
   def nearest_obstacle(self, physics):
     """[distance, height] of the first block whose back face is ahead."""
+    return self._locate(self.torso_com_x(physics))[0]
+
+  def distance_to_block(self, physics):
+    """Horizontal distance from the torso's center of mass to the closest
+    block, ahead or behind (0 over one; inf without blocks)."""
+    return self._locate(self.torso_com_x(physics))[1]
+
+  def _locate(self, x):
+    """Both of the above for a torso at x, from one search of the layout."""
     layout = self._arena.layout
-    x = self.torso_com_x(physics)
-    i = int(np.searchsorted(layout.back, x, side='right'))
+    i = int(np.searchsorted(layout.back, x, side='right'))  # the block ahead or below
+    behind = x - layout.back[i - 1] if i > 0 else np.inf
     if i == layout.num_blocks:
-      return np.array([self._max_obstacle_distance, 0.0])
-    distance = min(max(layout.front[i] - x, 0.0), self._max_obstacle_distance)
-    return np.array([distance, layout.height[i]])
+      return np.array([self._max_obstacle_distance, 0.0]), float(behind)
+    ahead = max(layout.front[i] - x, 0.0)
+    return (np.array([min(ahead, self._max_obstacle_distance), layout.height[i]]),
+            float(min(ahead, behind)))
 
   def initialize_episode(self, physics, random_state):
     super().initialize_episode(physics, random_state)
@@ -74,21 +84,12 @@ class ObstacleCourse(Locomotion):
   def after_step(self, physics, random_state):
     flips = self.flips
     super().after_step(physics, random_state)
-    self._nearest = self.nearest_obstacle(physics)
-    self._recent_x.append(self.torso_com_x(physics))
-    near = self.distance_to_block(physics) <= self._near_block_distance
+    x = self.torso_com_x(physics)
+    self._nearest, closest = self._locate(x)
+    self._recent_x.append(x)
+    near = closest <= self._near_block_distance
     self._steps_near_block += near
     self._flips_near_block += near and self.flips > flips
-
-  def distance_to_block(self, physics):
-    """Horizontal distance from the torso's center of mass to the closest
-    block, ahead or behind (0 over one; inf without blocks)."""
-    layout = self._arena.layout
-    x = self.torso_com_x(physics)
-    i = int(np.searchsorted(layout.back, x, side='right'))  # the block ahead or below
-    ahead = max(layout.front[i] - x, 0.0) if i < layout.num_blocks else np.inf
-    behind = x - layout.back[i - 1] if i > 0 else np.inf
-    return float(min(ahead, behind))
 
   def is_over_block(self, physics):
     layout = self._arena.layout
