@@ -3,8 +3,9 @@ r"""Headless evaluation of a checkpoint: deterministic policy, N episodes.
     python launch/evaluate.py --checkpoint=runs/obstacles_ddpg_s0/checkpoint.pt \
         --episodes=100 --layout=shifted --json=results/eval.json --gif=roll.gif
 
-Prints mean/std return and the task's episode metrics (distance, blocks
-cleared, stuck, upside down). The task is the checkpoint's own unless
+Prints mean/std return and the episode metrics (distance, blocks cleared,
+stuck, upside down, flips and where they began; option usage under the
+option layer). The task is the checkpoint's own unless
 --task or --layout say otherwise. Frames are rendered offscreen (EGL or
 OSMesa); no viewer, no display.
 """
