@@ -56,7 +56,7 @@ TASK_DEFAULTS = {
         max_obstacle_distance=20.0,
         stuck_window=2.0,        # seconds without stuck_distance of progress
         stuck_distance=0.5,
-        near_block_distance=2.0,  # a flip this close to a block is "near" one
+        near_block_distance=1.0,  # a flip this close to a block is "near" one
     ),
 }
 

@@ -28,7 +28,7 @@ class ObstacleCourse(Locomotion):
   """Run as far as possible through a course of blocks."""
 
   def __init__(self, walker, arena, max_obstacle_distance=20.0,
-               stuck_window=2.0, stuck_distance=0.5, near_block_distance=2.0,
+               stuck_window=2.0, stuck_distance=0.5, near_block_distance=1.0,
                **kwargs):
     super().__init__(walker, arena, **kwargs)
     self._max_obstacle_distance = float(max_obstacle_distance)
