@@ -12,7 +12,6 @@ import numpy as np
 import torch
 from torch import nn
 
-from agents import checkpoint
 from agents.networks import make_adam
 from agents.networks import mlp
 from agents.specs import ObservationFlattener

@@ -115,6 +115,10 @@ def table(groups):
   return '\n'.join(lines) + '\n', rows
 
 
+def _mean(runs, key):
+  return float(np.mean([r[key] for r in runs]))
+
+
 def flips_table(groups):
   """Where episodes turn upside down, per method and evaluation layout, for
   groups whose evaluations counted flips (older ones did not). A share of
@@ -127,16 +131,19 @@ def flips_table(groups):
   for (method, layout), runs in sorted(groups.items()):
     if not all('flips_mean' in r for r in runs):
       continue
-    mean = lambda key: float(np.mean([r[key] for r in runs]))  # pylint: disable=cell-var-from-loop
-    flips = mean('flips_mean')
-    share = lambda key: f'{mean(key) / flips:.2f}' if flips else '-'  # pylint: disable=cell-var-from-loop
-    near = f"{share('flips_near_block_mean')} [{mean('near_block_fraction_mean'):.2f}]"
+    flips = _mean(runs, 'flips_mean')
+
+    def share(key, base):
+      flips_there = f'{_mean(runs, key) / flips:.2f}' if flips else '-'
+      return f'{flips_there} [{_mean(runs, base):.2f}]'
+
+    near = share('flips_near_block_mean', 'near_block_fraction_mean')
     switch, usage = '-', '-'
     if all('switch_fraction_mean' in r for r in runs):
-      switch = f"{share('flips_at_switch_mean')} [{mean('switch_fraction_mean'):.2f}]"
+      switch = share('flips_at_switch_mean', 'switch_fraction_mean')
       names = [k[len('usage/'):-len('_mean')] for k in runs[0]
                if k.startswith('usage/') and k.endswith('_mean')]
-      usage = ', '.join(f"{n} {mean(f'usage/{n}_mean'):.2f}" for n in names)
+      usage = ', '.join(f"{n} {_mean(runs, f'usage/{n}_mean'):.2f}" for n in names)
     lines.append(f'| {method} | {layout} | {flips:.2f} | {near} | {switch} | {usage} |')
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 

@@ -10,14 +10,12 @@ Beside the flat-ground metrics an episode reports the blocks cleared,
 whether it ended stuck on a block, how many of its flips began within
 `near_block_distance` of a block (in front of, on or just past one) and
 the fraction of its steps spent that close to one (the base rate those
-flips compare with). The primitives, trained on flat ground, flip at blocks
-far more than the baseline; with the option layer's count of flips at
-switches of primitive, this tells the two causes apart.
+flips compare with): where a flip begins hints at its cause, a block or
+(counted by the option layer) a switch of primitive.
 """
 
 import collections
 
-from dm_control import composer
 from dm_control.composer.observation import observable
 import numpy as np
 
