@@ -25,7 +25,6 @@ import os
 import time
 
 from absl import logging
-import numpy as np
 import torch
 
 from agents import checkpoint
