@@ -133,6 +133,12 @@ def load(task_name, **kwargs):
   walker = Cheetah()
   arena = _build_arena(task_name, settings)
   if task_name == 'obstacles':
+    for key in ('max_obstacle_distance', 'stuck_window'):
+      if not settings[key] > 0:
+        raise ValueError(f'{key}={settings[key]!r}: expected a positive number')
+    for key in ('stuck_distance', 'near_block_distance'):
+      if not settings[key] >= 0:
+        raise ValueError(f'{key}={settings[key]!r}: expected a number >= 0')
     task = ObstacleCourse(
         walker, arena,
         max_obstacle_distance=settings['max_obstacle_distance'],
