@@ -31,6 +31,15 @@ def test_grid_expansion_and_configs():
   assert (config.agent.name, config.task.layout, config.seed) == ('ddpg', 'random', 4)
 
 
+def test_variant_sweeps_train_on_their_layout():
+  fixed = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'interrupt.py'))
+  rand = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'interrupt_random.py'))
+  for spec, layout in ((fixed, 'train'), (rand, 'random')):
+    name, assignment = sweep.expand(spec)[0]
+    config = sweep.build_config(spec, assignment)
+    assert (name, config.task.layout, config.agent.interrupt_every) == ('seed=0', layout, 5)
+
+
 def test_a_bad_override_is_named(tmp_path):
   path = tmp_path / 'bad.py'
   path.write_text('import ml_collections\n'
