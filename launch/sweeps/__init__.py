@@ -3,11 +3,10 @@
 import ml_collections
 
 
-def meta_variant(total_steps, agent_overrides, eval_every, layout='train'):
-  """A meta-controller variant trained on `layout` (the fixed training
-  course by default): 5 seeds, evaluated like Table 1 (100 episodes on
-  `train` and `shifted`), fp32 matmuls like the Table 1 runs it is compared
-  with."""
+def meta_variant(total_steps, agent_overrides, eval_every):
+  """A meta-controller variant on the training course: 5 seeds, evaluated
+  like Table 1 (100 episodes on `train` and `shifted`), fp32 matmuls like
+  the Table 1 runs it is compared with."""
   return ml_collections.ConfigDict(dict(
       agent='dqn_meta',
       task='obstacles',
@@ -16,7 +15,7 @@ def meta_variant(total_steps, agent_overrides, eval_every, layout='train'):
           'total_steps': total_steps, 'eval_every': eval_every,
           'checkpoint_every': eval_every,
           'matmul_precision': 'highest',
-          'task': {'layout': layout},
+          'task': {'layout': 'train'},
           'agent': agent_overrides,
       },
       evaluate_on=('train', 'shifted'),
