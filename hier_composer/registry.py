@@ -125,6 +125,13 @@ def load(task_name, **kwargs):
   for key in ('time_limit', 'control_timestep', 'physics_timestep'):
     if not settings[key] > 0:
       raise ValueError(f'{key}={settings[key]!r}: expected a positive number of seconds')
+  if task_name == 'obstacles':
+    for key in ('max_obstacle_distance', 'stuck_window'):
+      if not settings[key] > 0:
+        raise ValueError(f'{key}={settings[key]!r}: expected a positive number')
+    for key in ('stuck_distance', 'near_block_distance'):
+      if not settings[key] >= 0:
+        raise ValueError(f'{key}={settings[key]!r}: expected a number >= 0')
   task_kwargs = dict(
       reward_weights=RewardWeights.from_mapping(weights),
       physics_timestep=settings['physics_timestep'],
@@ -133,12 +140,6 @@ def load(task_name, **kwargs):
   walker = Cheetah()
   arena = _build_arena(task_name, settings)
   if task_name == 'obstacles':
-    for key in ('max_obstacle_distance', 'stuck_window'):
-      if not settings[key] > 0:
-        raise ValueError(f'{key}={settings[key]!r}: expected a positive number')
-    for key in ('stuck_distance', 'near_block_distance'):
-      if not settings[key] >= 0:
-        raise ValueError(f'{key}={settings[key]!r}: expected a number >= 0')
     task = ObstacleCourse(
         walker, arena,
         max_obstacle_distance=settings['max_obstacle_distance'],
