@@ -24,11 +24,12 @@ it. The observation then also carries `option/active` (one-hot of the
 running option) and `option/elapsed` (the fraction of steps_per_option it
 has run), so the meta-controller can tell continuing from starting.
 
-`episode_metrics()` adds, to the wrapped task's, how the episode used the
-options: the fraction of low-level steps each ran (`usage/<name>`), the
-fraction of meta steps that switched to another option, and how many of the
-task's flips (if it counts them) began in a meta step that switched: a
-primitive started in another's gait is off its training distribution.
+`option_metrics()` says how the episode used the options (the evaluation
+reports them beside the task's metrics): the fraction of low-level steps
+each ran (`usage/<name>`), the fraction of meta steps that switched to
+another option, and how many of the task's flips (if it counts them) began
+in a meta step that switched: a primitive started in another's gait is off
+its training distribution.
 """
 
 import json
@@ -206,11 +207,9 @@ class OptionEnvironment(dm_env.Environment):
     self._meta_steps = self._switches = self._flips_at_switch = 0
     return dm_env.restart(self._observation())
 
-  def episode_metrics(self):
-    """The wrapped task's metrics of this episode and its option usage."""
-    task = getattr(self._env, 'task', None)
-    metrics = (dict(task.episode_metrics(self._env.physics))
-               if hasattr(task, 'episode_metrics') else {})
+  def option_metrics(self):
+    """This episode's option usage, switches and flips at switches."""
+    metrics = {}
     total = max(int(self._usage.sum()), 1)
     for option, steps in zip(self._options, self._usage):
       metrics[f'usage/{option.name}'] = steps / total

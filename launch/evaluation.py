@@ -17,14 +17,15 @@ from launch.configs import tasks
 
 
 def episode_metrics(env):
-  """The episode's metrics: the environment's own (the option layer adds its
-  option usage to the task's), else the task's."""
-  if hasattr(env, 'episode_metrics'):
-    return env.episode_metrics()
+  """The task's per-episode metrics, reached through any wrapper, and the
+  option layer's usage figures where there is one."""
   task = getattr(env, 'task', None)
-  if task is None or not hasattr(task, 'episode_metrics'):
-    return {}
-  return task.episode_metrics(env.physics)
+  metrics = {}
+  if task is not None and hasattr(task, 'episode_metrics'):
+    metrics.update(task.episode_metrics(env.physics))
+  if hasattr(env, 'option_metrics'):
+    metrics.update(env.option_metrics())
+  return metrics
 
 
 def evaluate(env, agent, episodes, on_step=None):

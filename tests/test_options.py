@@ -13,6 +13,7 @@ import hier_composer
 from agents import checkpoint
 from agents.options import Option
 from agents.options import OptionEnvironment
+from launch import evaluation
 from launch import experiment
 from agents.dqn import DQN
 from launch.configs import dqn as dqn_config
@@ -154,11 +155,11 @@ def test_episode_metrics_report_option_usage_switches_and_flips_at_switches(tiny
   meta.reset()
   for action in (0, 0, 1, 1, 1):
     meta.step(action)
-  metrics = meta.episode_metrics()
+  metrics = evaluation.episode_metrics(meta)
   assert metrics['usage/o0'] == pytest.approx(0.4)
   assert metrics['usage/o1'] == pytest.approx(0.6)
   assert metrics['switch_fraction'] == pytest.approx(1 / 5)
   assert metrics['flips'] == 2 and metrics['flips_at_switch'] == 1
   assert 'blocks_cleared' in metrics   # the task's own metrics come along
   meta.reset()
-  assert meta.episode_metrics()['switch_fraction'] == 0.0
+  assert evaluation.episode_metrics(meta)['switch_fraction'] == 0.0
