@@ -54,13 +54,10 @@ class ObstacleCourse(Locomotion):
     """[distance, height] of the first block whose back face is ahead."""
     return self._locate(self.torso_com_x(physics))[0]
 
-  def distance_to_block(self, physics):
-    """Horizontal distance from the torso's center of mass to the closest
-    block, ahead or behind (0 over one; inf without blocks)."""
-    return self._locate(self.torso_com_x(physics))[1]
-
   def _locate(self, x):
-    """Both of the above for a torso at x, from one search of the layout."""
+    """For a torso at x, from one search of the layout: the nearest
+    obstacle (as above), and the distance to the closest block ahead or
+    behind (0 over one; inf without blocks)."""
     layout = self._arena.layout
     i = int(np.searchsorted(layout.back, x, side='right'))  # the block ahead or below
     behind = x - layout.back[i - 1] if i > 0 else np.inf
