@@ -14,7 +14,8 @@ from torch import nn
 
 from agents.networks import make_adam
 from agents.networks import mlp
-from agents.specs import ObservationFlattener
+from agents.networks import seeded
+from agents.observations import ObservationFlattener
 
 
 class GaussianActorCritic(nn.Module):
@@ -43,10 +44,10 @@ class A2C:
     self.action_high = np.asarray(action_spec.maximum, np.float32)
     action_size = int(np.prod(action_spec.shape))
     self.generator = torch.Generator().manual_seed(seed)
-    torch.manual_seed(seed)
-    self.net = GaussianActorCritic(self.flatten.size, action_size,
-                                   tuple(config.hidden_sizes), config.layer_norm,
-                                   tuple(config.log_std_bounds))
+    with seeded(seed):
+      self.net = GaussianActorCritic(self.flatten.size, action_size,
+                                     tuple(config.hidden_sizes), config.layer_norm,
+                                     tuple(config.log_std_bounds))
     self.opt = make_adam(self.net.parameters(), config.lr)
     self.rollout = []
     self.steps = 0
@@ -118,5 +119,3 @@ class A2C:
     self.rollout = [tuple(x.numpy() if x.ndim else x.item() for x in step)
                     for step in state['rollout']]
 
-  def policy(self):
-    return self.net

@@ -17,6 +17,7 @@ a temporary file in the same folder, fsync'ed and renamed over the target,
 so a killed process leaves the previous checkpoint intact.
 """
 
+import io
 import json
 import os
 import pickle
@@ -32,14 +33,15 @@ class CheckpointError(ValueError):
   """A checkpoint that is missing, unreadable or does not match."""
 
 
-def save(path, payload):
-  payload = dict(payload, format=FORMAT)
+def write_atomically(path, data):
+  """Replaces `path` with the bytes `data`: a temporary file in the same
+  folder, fsync'ed, renamed over it. The project's one atomic write."""
   path = os.fspath(path)
   os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
   tmp = f'{path}.tmp.{os.getpid()}'
   try:
     with open(tmp, 'wb') as f:
-      torch.save(payload, f)
+      f.write(data)
       f.flush()
       os.fsync(f.fileno())
     os.replace(tmp, path)
@@ -48,14 +50,10 @@ def save(path, payload):
       os.remove(tmp)
 
 
-def save_json(path, data):
-  """Writes `data` as JSON atomically (temp file + rename), like `save`."""
-  path = os.fspath(path)
-  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-  tmp = f'{path}.tmp.{os.getpid()}'
-  with open(tmp, 'w') as f:
-    json.dump(data, f, indent=2)
-  os.replace(tmp, path)
+def save(path, payload):
+  buffer = io.BytesIO()
+  torch.save(dict(payload, format=FORMAT), buffer)
+  write_atomically(path, buffer.getvalue())
 
 
 def load(path, agent=None, env=None):

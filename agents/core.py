@@ -10,6 +10,9 @@ Observations are `dm_env` observation dicts; each agent flattens them with
 its `specs.ObservationFlattener`, the one flattening path of the project.
 `discount` is the environment's: 0 on a true termination, 1 at a time limit
 (so the learner still bootstraps there); `last` marks the episode's end.
+`low_level`: under the option layer, the meta step's low-level transitions
+as (option index, Transition) pairs (`OptionEnvironment.last_transitions`),
+for agents that also train the options; empty otherwise.
 """
 
 import typing
@@ -24,3 +27,4 @@ class Transition(typing.NamedTuple):
   discount: float
   next_observation: dict
   last: bool
+  low_level: tuple = ()

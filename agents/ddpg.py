@@ -1,6 +1,10 @@
 """DDPG (Lillicrap et al. 2015), as in OpenAI Baselines: layer norm and
 adaptive parameter noise by default; Gaussian or Ornstein-Uhlenbeck action
-noise by config.
+noise by config. TD3's three switches (Fujimoto et al. 2018), each off by
+default: `twin_critics` (clipped double-Q: the target is the smaller of two
+critics' estimates), `target_noise` (target policy smoothing: clipped
+Gaussian noise on the target action) and `policy_delay` (the actor and the
+targets move once every `policy_delay` critic updates).
 
 Readable top to bottom: act, store, sample, critic step, actor step, soft
 target update. Speed comes from fused Adam, one `_foreach` target update and
@@ -18,8 +22,9 @@ from agents import noise
 from agents.networks import Actor
 from agents.networks import Critic
 from agents.networks import make_adam
+from agents.networks import seeded
 from agents.replay import ReplayBuffer
-from agents.specs import ObservationFlattener
+from agents.observations import ObservationFlattener
 
 EXPLORATION = ('param', 'gaussian', 'ou')
 
@@ -40,19 +45,30 @@ class DDPG:
     obs_size = self.flatten.size
     self.rng = np.random.RandomState(seed)
     self.generator = torch.Generator().manual_seed(seed)
-    torch.manual_seed(seed)
 
     hidden = tuple(config.hidden_sizes)
-    self.actor = Actor(obs_size, action_size, hidden, config.layer_norm,
-                       self.action_low, self.action_high)
-    self.critic = Critic(obs_size, action_size, hidden, config.layer_norm)
+    with seeded(seed):
+      self.actor = Actor(obs_size, action_size, hidden, config.layer_norm,
+                         self.action_low, self.action_high)
+      self.critic = Critic(obs_size, action_size, hidden, config.layer_norm)
+      # The second critic of clipped double-Q; None for plain DDPG.
+      self.critic2 = (Critic(obs_size, action_size, hidden, config.layer_norm)
+                      if config.twin_critics else None)
     self.actor_target = copy.deepcopy(self.actor).requires_grad_(False)
     self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
+    self.critic2_target = (copy.deepcopy(self.critic2).requires_grad_(False)
+                           if self.critic2 is not None else None)
+    critics = [m for m in (self.critic, self.critic2) if m is not None]
     self.actor_opt = make_adam(self.actor.parameters(), config.actor_lr)
-    self.critic_opt = make_adam(self.critic.parameters(), config.critic_lr)
-    self._online = list(self.actor.parameters()) + list(self.critic.parameters())
+    self.critic_opt = make_adam([p for m in critics for p in m.parameters()],
+                                config.critic_lr)
+    targets = [m for m in (self.critic_target, self.critic2_target) if m is not None]
+    self._online = list(self.actor.parameters()) + [p for m in critics for p in m.parameters()]
     self._target = (list(self.actor_target.parameters())
-                    + list(self.critic_target.parameters()))
+                    + [p for m in targets for p in m.parameters()])
+    self._action_scale = torch.as_tensor((self.action_high - self.action_low) / 2)
+    self._action_low = torch.as_tensor(self.action_low)
+    self._action_high = torch.as_tensor(self.action_high)
 
     self.replay = ReplayBuffer(config.replay_capacity, obs_size, (action_size,))
     self.action_noise = None
@@ -118,12 +134,35 @@ class DDPG:
     obs, action, reward, discount, next_obs = self.replay.sample(
         config.batch_size, self.rng)
     with torch.no_grad():
-      next_q = self.critic_target(next_obs, self.actor_target(next_obs))
+      next_action = self.actor_target(next_obs)
+      if config.target_noise > 0:  # target policy smoothing
+        smoothing = torch.randn(next_action.shape, generator=self.generator)
+        smoothing = (smoothing * config.target_noise).clamp_(
+            -config.target_noise_clip, config.target_noise_clip)
+        next_action = torch.maximum(torch.minimum(
+            next_action + smoothing * self._action_scale, self._action_high),
+                                    self._action_low)
+      next_q = self.critic_target(next_obs, next_action)
+      if self.critic2 is not None:  # clipped double-Q
+        next_q = torch.minimum(next_q, self.critic2_target(next_obs, next_action))
       target_q = reward + config.gamma * discount * next_q
     critic_loss = F.mse_loss(self.critic(obs, action), target_q)
+    if self.critic2 is not None:
+      critic_loss = critic_loss + F.mse_loss(self.critic2(obs, action), target_q)
     self.critic_opt.zero_grad(set_to_none=True)
     critic_loss.backward()
     self.critic_opt.step()
+
+    # TD3's delay: the actor and the targets follow every policy_delay-th
+    # critic update (counting this one).
+    delayed = (self.updates + 1) % config.policy_delay != 0
+    if delayed:
+      self.updates += 1
+      critic_loss = critic_loss.item()
+      if not np.isfinite(critic_loss):
+        raise FloatingPointError(
+            f'non-finite DDPG loss at update {self.updates}: critic {critic_loss}')
+      return {'critic_loss': critic_loss}
 
     if train_actor:
       self.critic.requires_grad_(False)  # the actor step needs dQ/da only
@@ -153,6 +192,9 @@ class DDPG:
         'actor': self.actor.state_dict(), 'critic': self.critic.state_dict(),
         'actor_target': self.actor_target.state_dict(),
         'critic_target': self.critic_target.state_dict(),
+        **({'critic2': self.critic2.state_dict(),
+            'critic2_target': self.critic2_target.state_dict()}
+           if self.critic2 is not None else {}),
         'actor_opt': self.actor_opt.state_dict(),
         'critic_opt': self.critic_opt.state_dict(),
         'steps': self.steps, 'updates': self.updates,
@@ -166,8 +208,7 @@ class DDPG:
     return state
 
   def load_state_dict(self, state):
-    for name in ('actor', 'critic', 'actor_target', 'critic_target',
-                 'actor_opt', 'critic_opt'):
+    for name in self.network_names() + ('actor_opt', 'critic_opt'):
       getattr(self, name).load_state_dict(state[name])
     self.steps, self.updates = state['steps'], state['updates']
     checkpoint.set_numpy_rng_state(self.rng, state['rng'])
@@ -179,6 +220,9 @@ class DDPG:
     if 'replay' in state:
       self.replay.load_state_dict(state['replay'])
 
-  def policy(self):
-    """The deterministic policy as a module: flattened obs -> action."""
-    return self.actor
+  def network_names(self):
+    """The attributes holding networks (a checkpoint's keys for them)."""
+    names = ('actor', 'critic', 'actor_target', 'critic_target')
+    if self.critic2 is not None:
+      names += ('critic2', 'critic2_target')
+    return names

@@ -15,8 +15,9 @@ from torch.nn import functional as F
 from agents import checkpoint
 from agents.networks import make_adam
 from agents.networks import mlp
+from agents.networks import seeded
 from agents.replay import ReplayBuffer
-from agents.specs import ObservationFlattener
+from agents.observations import ObservationFlattener
 
 
 class DQN:
@@ -30,9 +31,9 @@ class DQN:
     self.num_actions = int(action_spec.num_values)
     self.flatten = ObservationFlattener(observation_spec, observation_keys)
     self.rng = np.random.RandomState(seed)
-    torch.manual_seed(seed)
-    self.q = mlp(self.flatten.size, tuple(config.hidden_sizes), self.num_actions,
-                 config.layer_norm)
+    with seeded(seed):
+      self.q = mlp(self.flatten.size, tuple(config.hidden_sizes), self.num_actions,
+                   config.layer_norm)
     self.q_target = copy.deepcopy(self.q).requires_grad_(False)
     self.opt = make_adam(self.q.parameters(), config.lr)
     self._online = list(self.q.parameters())

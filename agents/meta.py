@@ -1,42 +1,106 @@
-"""The meta-controller: DQN over options, owning the options it fine-tunes.
+"""The meta-controller: DQN over options, and the learners of the options it
+fine-tunes.
 
-The options act inside the `OptionEnvironment`, which also trains those with
-a learner; the meta-controller holds the same objects so that its checkpoint
-carries their state (networks, optimizers, replay, counters) and a resumed or
-evaluated run acts with the fine-tuned weights. With frozen options its
-checkpoint is exactly the DQN's.
+Acting and learning are split as in acme: the option layer
+(`OptionEnvironment`) only simulates, running each option's policy; this
+agent learns. Its transitions carry the meta step's low-level transitions
+(`Transition.low_level`); with `finetune.enabled` each option has a DDPG
+learner, warm-started from the option's checkpoint, that learns from the
+transitions its option ran: `observe` queues them, `update` feeds them to
+the learner one at a time, each followed by one of its updates (the order
+of a DDPG agent training on those steps itself). The options `follow` their learners, so every environment whose
+options are attached (`attach`: training and evaluation) acts with the
+weights as they train. The checkpoint carries the learners (networks,
+optimizers, replay, counters, RNG); with frozen options it is exactly the
+DQN's.
 """
 
+import json
+
+import ml_collections
+
+from agents.ddpg import DDPG
 from agents.dqn import DQN
+from launch.configs import ddpg as ddpg_config
+
+
+def option_learner(option, finetune, observation_spec, action_spec, seed):
+  """A DDPG learner holding the option checkpoint's actor, critic(s) and
+  targets, with fresh optimizers at the fine-tuning learning rates, an empty
+  replay, step counters at 0 and randomness of its own seed."""
+  payload = option.checkpoint
+  config = ddpg_config.get_config()  # the defaults of settings saved before they existed
+  config.update(ml_collections.ConfigDict(json.loads(payload['config'])).agent)
+  config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
+                batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
+                random_steps=0, learning_starts=finetune.learning_starts)
+  learner = DDPG(observation_spec, action_spec, config, seed,
+                 observation_keys=option.observation_keys)
+  for name in learner.network_names():
+    getattr(learner, name).load_state_dict(payload['state'][name])
+  if learner.param_noise is not None and payload['state'].get('param_noise'):
+    learner.param_noise.load_state_dict(payload['state']['param_noise'])
+    learner.param_noise.perturb(learner.actor, learner.generator)
+  return learner
 
 
 class MetaController(DQN):
-  """DQN whose state also holds the fine-tuned options' learners."""
+  """DQN over the options; with `config.finetune.enabled`, their learners too.
+
+  `options`: the training environment's options (one per meta action);
+  `low_level_action_spec`: the wrapped environment's action spec.
+  """
 
   def __init__(self, observation_spec, action_spec, config, seed,
-               observation_keys=None, options=()):
+               observation_keys=None, options=(), low_level_action_spec=None):
     super().__init__(observation_spec, action_spec, config, seed, observation_keys)
     self.options = tuple(options)
     if len(self.options) != self.num_actions:
       raise ValueError(f'{len(self.options)} options for {self.num_actions} meta '
                        'actions: expected one option per action')
+    self.finetune = config.finetune
+    self.learners = {}
+    if self.finetune.enabled:
+      for i, option in enumerate(self.options):
+        self.learners[option.name] = option_learner(
+            option, self.finetune, observation_spec, low_level_action_spec, seed + i)
+    self.attach(self.options, explore=self.finetune.explore)
+    self._pending = []  # (learner, low-level transition) not yet learned from
 
-  def _learning_options(self):
-    return [o for o in self.options if o.learner is not None]
+  def attach(self, options, explore=False):
+    """Makes `options` (any environment's, in meta-action order) act with
+    the fine-tuned weights; `explore` for a training environment."""
+    for option in options:
+      if option.name in self.learners:
+        option.follow(self.learners[option.name], explore)
+
+  def observe(self, transition):
+    super().observe(transition)
+    for index, low_level in transition.low_level:
+      learner = self.learners.get(self.options[index].name)
+      if learner is not None:
+        self._pending.append((learner, low_level))
+
+  def update(self):
+    metrics = super().update()
+    for learner, low_level in self._pending:
+      learner.observe(low_level)
+      learner.update(train_actor=learner.updates >= self.finetune.critic_warmup)
+    self._pending = []
+    return metrics
 
   def state_dict(self, include_replay=True):
     state = super().state_dict(include_replay)
-    learning = self._learning_options()
-    if learning:
-      state['options'] = {o.name: o.learner.state_dict(include_replay) for o in learning}
+    if self.learners:
+      state['options'] = {name: learner.state_dict(include_replay)
+                          for name, learner in self.learners.items()}
     return state
 
   def load_state_dict(self, state):
     saved = state.get('options', {})
-    names = sorted(o.name for o in self._learning_options())
-    if sorted(saved) != names:
+    if sorted(saved) != sorted(self.learners):
       raise ValueError(f'checkpoint holds fine-tuned options {sorted(saved)}: this '
-                       f'meta-controller fine-tunes {names}')
+                       f'meta-controller fine-tunes {sorted(self.learners)}')
     super().load_state_dict({k: v for k, v in state.items() if k != 'options'})
-    for option in self._learning_options():
-      option.learner.load_state_dict(saved[option.name])
+    for name, learner in self.learners.items():
+      learner.load_state_dict(saved[name])

@@ -1,7 +1,19 @@
 """MLPs shared by every agent; layer norm optional (parameter noise needs it)."""
 
+import contextlib
+
 import torch
 from torch import nn
+
+
+@contextlib.contextmanager
+def seeded(seed):
+  """Networks built inside draw their initial weights from `seed`, leaving
+  the process's torch random state as it was (an agent never reseeds the
+  process: the experiment seeds it once)."""
+  with torch.random.fork_rng(devices=[]):
+    torch.manual_seed(seed)
+    yield
 
 
 def mlp(input_size, hidden_sizes, output_size, layer_norm=False,

@@ -68,7 +68,6 @@ class AdaptiveParameterNoise:
     self.coefficient = float(adaptation_coefficient)
     self.perturbed_actor = copy.deepcopy(actor).requires_grad_(False)
     self._measure_actor = copy.deepcopy(actor).requires_grad_(False)
-    self.last_distance = 0.0
 
   @staticmethod
   def _perturbable(module):
@@ -96,14 +95,11 @@ class AdaptiveParameterNoise:
       self.stddev /= self.coefficient
     else:
       self.stddev *= self.coefficient
-    self.last_distance = distance
     return distance
 
   def state_dict(self):
-    return {'stddev': self.stddev, 'last_distance': self.last_distance,
-            'perturbed_actor': self.perturbed_actor.state_dict()}
+    return {'stddev': self.stddev, 'perturbed_actor': self.perturbed_actor.state_dict()}
 
   def load_state_dict(self, state):
     self.stddev = state['stddev']
-    self.last_distance = state['last_distance']
     self.perturbed_actor.load_state_dict(state['perturbed_actor'])

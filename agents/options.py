@@ -1,21 +1,21 @@
 """The option layer: trained low-level policies as discrete meta actions.
 
-An `Option` is a policy loaded from a checkpoint of this project, with the
-observation mapping it was trained on (its checkpoint names the observation
-keys and shapes; the environment it now runs in may offer more, e.g. the
-obstacle distance, which the option never sees). Frozen by default; given a
-`finetune` config it carries a learner (DDPG, warm-started from the
-checkpoint's actor and critic) that keeps training on the low-level
-transitions of the steps it runs, with the wrapped task's reward: the
-report's suggested next step. The meta-controller's checkpoint holds those
-learners (agents/meta.py).
+An `Option` is a policy loaded from a DDPG checkpoint of this project, with
+the observation mapping it was trained on (its checkpoint names the
+observation keys and shapes; the environment it now runs in may offer more,
+e.g. the obstacle distance, which the option never sees). It acts with its
+checkpoint's actor, or, once it `follow`s a learner (the meta-controller's
+fine-tuning, agents/meta.py), with that learner's actor as it trains.
 
 `OptionEnvironment` wraps a `dm_env` and a list of options into a `dm_env`
 with a `DiscreteArray(len(options))` action spec: one meta step runs the
 chosen option for `steps_per_option` low-level steps (N=10 in the report),
 sums the rewards (discounted by `option_discount` within the option, 1.0 by
 default) and stops early when the episode ends. Its observation is the
-wrapped environment's full observation: the meta-controller's.
+wrapped environment's full observation: the meta-controller's. It only
+simulates: nothing learns inside `step`. What happened is reported:
+`last_transitions` holds the low-level transitions of the last meta step
+(which option ran each), for a learner to use and for counting env steps.
 
 With `interrupt_every=k` (0 < k < steps_per_option), the meta-controller is
 asked every k low-level steps instead: choosing the running option lets it
@@ -24,12 +24,12 @@ it. The observation then also carries `option/active` (one-hot of the
 running option) and `option/elapsed` (the fraction of steps_per_option it
 has run), so the meta-controller can tell continuing from starting.
 
-`option_metrics()` says how the episode used the options (the evaluation
-reports them beside the task's metrics): the fraction of low-level steps
-each ran (`usage/<name>`), the fraction of meta steps that switched to
-another option, and how many of the task's flips (if it counts them) began
-in a meta step that switched: a primitive started in another's gait is off
-its training distribution.
+`episode_metrics()` gives the wrapped environment's metrics and how the
+episode used the options: the fraction of low-level steps each ran
+(`usage/<name>`), the fraction of meta steps that switched to another
+option, and how many of the task's flips began in a meta step that
+switched: a primitive started in another's gait is off its training
+distribution.
 """
 
 import json
@@ -42,12 +42,13 @@ import torch
 
 from agents import checkpoint
 from agents.core import Transition
-from agents.ddpg import DDPG
 from agents.networks import Actor
-from agents.specs import ObservationFlattener
+from agents.observations import ObservationFlattener
+
+OPTION_AGENTS = ('ddpg',)
 
 
-def _ddpg_policy(payload):
+def _ddpg_actor(payload):
   config = ml_collections.ConfigDict(json.loads(payload['config'])).agent
   description = payload['env']
   obs_size = sum(int(np.prod(s)) for s in description['observation']['shapes'].values())
@@ -55,42 +56,19 @@ def _ddpg_policy(payload):
   actor = Actor(obs_size, len(action['minimum']), tuple(config.hidden_sizes),
                 config.layer_norm, action['minimum'], action['maximum'])
   actor.load_state_dict(payload['state']['actor'])
-  return actor
-
-
-def _ddpg_learner(payload, observation_spec, action_spec, finetune, seed):
-  """A DDPG agent holding the checkpoint's actor, critic and targets, with
-  fresh optimizers at the fine-tuning learning rates, an empty replay, step
-  counters at 0 and randomness of its own seed."""
-  config = ml_collections.ConfigDict(json.loads(payload['config'])).agent
-  config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
-                batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
-                random_steps=0, learning_starts=finetune.learning_starts)
-  learner = DDPG(observation_spec, action_spec, config, seed,
-                 observation_keys=payload['env']['observation']['keys'])
-  for name in ('actor', 'critic', 'actor_target', 'critic_target'):
-    getattr(learner, name).load_state_dict(payload['state'][name])
-  if learner.param_noise is not None and payload['state'].get('param_noise'):
-    learner.param_noise.load_state_dict(payload['state']['param_noise'])
-    learner.param_noise.perturb(learner.actor, learner.generator)
-  return learner
-
-
-POLICY_LOADERS = {'ddpg': _ddpg_policy}
-LEARNER_LOADERS = {'ddpg': _ddpg_learner}
+  return actor.eval().requires_grad_(False)
 
 
 class Option:
-  """A low-level policy and the observation entries it reads; frozen unless
-  given a `finetune` config (actor_lr, critic_lr, batch_size,
-  replay_capacity, learning_starts, critic_warmup, explore)."""
+  """A low-level policy from a DDPG checkpoint and the observation entries
+  it reads."""
 
-  def __init__(self, name, path, observation_spec, action_spec, finetune=None, seed=0):
+  def __init__(self, name, path, observation_spec, action_spec):
     payload = checkpoint.load(path)
-    if payload['agent'] not in POLICY_LOADERS:
+    if payload['agent'] not in OPTION_AGENTS:
       raise checkpoint.CheckpointError(
           f"option {name!r}: checkpoint {path} holds a {payload['agent']!r} agent; "
-          f'options need one of {sorted(POLICY_LOADERS)}')
+          f'options need one of {list(OPTION_AGENTS)}')
     saved = payload['env']
     for key, shape in saved['observation']['shapes'].items():
       if key not in observation_spec or list(observation_spec[key].shape) != shape:
@@ -105,37 +83,36 @@ class Option:
           f'the environment expects {list(action_spec.shape)}')
     self.name = name
     self.path = str(path)
-    self.learner = None
-    self.finetune = finetune
-    if finetune is None:
-      self.policy = POLICY_LOADERS[payload['agent']](payload).eval().requires_grad_(False)
-    else:
-      self.learner = LEARNER_LOADERS[payload['agent']](
-          payload, observation_spec, action_spec, finetune, seed)
-      self.policy = self.learner.policy()
-    self.flatten = ObservationFlattener(observation_spec, saved['observation']['keys'])
+    self.checkpoint = payload     # what a learner is warm-started from
+    self.observation_keys = list(saved['observation']['keys'])
+    self.flatten = ObservationFlattener(observation_spec, self.observation_keys)
+    self.actor = _ddpg_actor(payload)
+    self._explore = None          # the learner's exploring action, once following one
+
+  def follow(self, learner, explore=True):
+    """Acts with `learner`'s actor from now on (its weights as they train)
+    and, if `explore`, explores as it does; the learner is trained
+    elsewhere."""
+    self.actor = learner.actor
+    self._explore = learner.select_action if explore else None
 
   @torch.inference_mode()
   def act(self, observation, explore=False):
-    if self.learner is not None and explore and self.finetune.explore:
-      return self.learner.select_action(observation, explore=True)
-    return self.policy(torch.from_numpy(self.flatten(observation))).numpy()
-
-  def learn(self, transition):
-    """Stores one low-level transition and updates; the learner itself waits
-    for `learning_starts` of its transitions (its counters start at 0)."""
-    self.learner.observe(transition)
-    return self.learner.update(
-        train_actor=self.learner.updates >= self.finetune.critic_warmup)
+    """The option's action; `explore` only matters once it follows a learner."""
+    if explore and self._explore is not None:
+      return self._explore(observation, explore=True)
+    return self.actor(torch.from_numpy(self.flatten(observation))).numpy()
 
 
 class OptionEnvironment(dm_env.Environment):
   """Runs one option per meta step; see the module docstring."""
 
   def __init__(self, environment, options, steps_per_option=10, option_discount=1.0,
-               interrupt_every=0, learn=False):
-    """`learn`: options with a learner explore and train on the steps they run
-    (the training environment); otherwise they act deterministically."""
+               interrupt_every=0, explore=False):
+    """`environment`: a `hier_composer` environment (its task counts flips
+    and gives episode metrics). `explore`: options that follow a learner
+    explore as it does (the training environment); otherwise every option
+    acts deterministically."""
     if not options:
       raise ValueError('OptionEnvironment needs at least one option')
     if steps_per_option < 1:
@@ -148,13 +125,12 @@ class OptionEnvironment(dm_env.Environment):
     self._steps_per_option = int(steps_per_option)
     self._option_discount = float(option_discount)
     self._interrupt_every = int(interrupt_every)
-    self._learn = bool(learn)
-    # Called with the wrapped environment after each of its steps (e.g. to
-    # render every env step of a meta step).
-    self.on_low_level_step = None
+    self._explore = bool(explore)
+    self._step_observers = []
     self._timestep = None
     self._active = None     # index of the running option (interruptible mode)
     self._elapsed = 0       # its low-level steps so far
+    self.last_transitions = ()
     self.low_level_steps = 0
     self._usage = self._previous = None
     self._meta_steps = self._switches = self._flips_at_switch = 0
@@ -165,13 +141,8 @@ class OptionEnvironment(dm_env.Environment):
 
   @property
   def environment(self):
+    """The wrapped (low-level) environment."""
     return self._env
-
-  # The wrapped Composer environment's task and physics, for episode
-  # metrics and rendering.
-  @property
-  def task(self):
-    return self._env.task
 
   @property
   def physics(self):
@@ -180,6 +151,11 @@ class OptionEnvironment(dm_env.Environment):
   @property
   def random_state(self):
     return self._env.random_state
+
+  def add_step_observer(self, observer):
+    """`observer(environment)` runs after every low-level step (e.g. to
+    render each env step of a meta step)."""
+    self._step_observers.append(observer)
 
   def control_timestep(self):
     return self._env.control_timestep() * (
@@ -196,26 +172,24 @@ class OptionEnvironment(dm_env.Environment):
         'option/active': active,
         'option/elapsed': np.array([self._elapsed / self._steps_per_option], np.float32)})
 
-  def _flips(self):
-    return getattr(getattr(self._env, 'task', None), 'flips', None)
-
   def reset(self):
     self._timestep = self._env.reset()
     self._active, self._elapsed = None, 0
+    self.last_transitions = ()
     self._usage = np.zeros(len(self._options), dtype=np.int64)
     self._previous = None
     self._meta_steps = self._switches = self._flips_at_switch = 0
     return dm_env.restart(self._observation())
 
-  def option_metrics(self):
-    """This episode's option usage, switches and flips at switches."""
-    metrics = {}
+  def episode_metrics(self):
+    """The wrapped task's episode metrics, and this episode's option usage,
+    switches and flips at switches."""
+    metrics = self._env.episode_metrics()
     total = max(int(self._usage.sum()), 1)
     for option, steps in zip(self._options, self._usage):
       metrics[f'usage/{option.name}'] = steps / total
     metrics['switch_fraction'] = self._switches / max(self._meta_steps, 1)
-    if self._flips() is not None:
-      metrics['flips_at_switch'] = self._flips_at_switch
+    metrics['flips_at_switch'] = self._flips_at_switch
     return metrics
 
   def step(self, action):
@@ -233,28 +207,28 @@ class OptionEnvironment(dm_env.Environment):
     self._previous = action
     self._meta_steps += 1
     self._switches += switched
-    flips_before = self._flips()
-    learn = self._learn and option.learner is not None
+    flips_before = self._env.flips
+    transitions = []
     total, scale, discount = 0.0, 1.0, 1.0
     for _ in range(steps):
       previous = self._timestep
-      low_level_action = option.act(previous.observation, explore=self._learn)
+      low_level_action = option.act(previous.observation, explore=self._explore)
       self._timestep = self._env.step(low_level_action)
       self.low_level_steps += 1
-      if self.on_low_level_step is not None:
-        self.on_low_level_step(self._env)
-      if learn:
-        option.learn(Transition(previous.observation, low_level_action,
-                                self._timestep.reward, self._timestep.discount,
-                                self._timestep.observation, self._timestep.last()))
+      for observer in self._step_observers:
+        observer(self._env)
+      transitions.append((action, Transition(
+          previous.observation, low_level_action, self._timestep.reward,
+          self._timestep.discount, self._timestep.observation, self._timestep.last())))
       self._usage[action] += 1
       total += scale * self._timestep.reward
       discount *= self._timestep.discount
       scale *= self._option_discount * self._timestep.discount
       if self._timestep.last():
         break
-    if switched and flips_before is not None:
-      self._flips_at_switch += self._flips() - flips_before
+    self.last_transitions = tuple(transitions)
+    if switched:
+      self._flips_at_switch += self._env.flips - flips_before
     step_type = dm_env.StepType.LAST if self._timestep.last() else dm_env.StepType.MID
     return dm_env.TimeStep(step_type, total, discount, self._observation())
 

@@ -42,8 +42,7 @@ OURS = _COMMON + textwrap.dedent('''
     from agents.core import Transition
     from agents.ddpg import DDPG
     from launch.configs import ddpg as ddpg_config
-    from launch.experiment import configure_torch
-    configure_torch(threads, precision)
+    torch.set_float32_matmul_precision(precision)
     config = ddpg_config.get_config()
     config.update(random_steps=warmup, learning_starts=warmup, batch_size=256,
                   hidden_sizes=(256, 256), updates_per_step=1)
@@ -66,7 +65,7 @@ SB3 = _COMMON + textwrap.dedent('''
     from stable_baselines3 import DDPG
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
-    from agents.specs import ObservationFlattener
+    from agents.observations import ObservationFlattener
 
     class GymRun(gym.Env):
         """The same dm_env task, flattened the same way."""

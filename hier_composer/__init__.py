@@ -26,8 +26,12 @@ _choose_headless_backend()
 
 # pylint: disable=wrong-import-position
 from hier_composer.registry import ALL_TASKS
+from hier_composer.registry import check_settings
 from hier_composer.registry import LAYOUTS
 from hier_composer.registry import TASK_DEFAULTS
+from hier_composer.registry import TASK_RULES
 from hier_composer.registry import load
+from hier_composer.validation import ConfigError
 
-__all__ = ['ALL_TASKS', 'LAYOUTS', 'TASK_DEFAULTS', 'load']
+__all__ = ['ALL_TASKS', 'ConfigError', 'LAYOUTS', 'TASK_DEFAULTS', 'TASK_RULES',
+           'check_settings', 'load']

@@ -58,7 +58,19 @@ class LatestValueUpdater:
 
 
 class Environment(composer.Environment):
-  """`composer.Environment`, reading plain observables directly."""
+  """`composer.Environment`, reading plain observables directly, with the
+  task's episode metrics (`tasks.Locomotion` and its subclasses)."""
+
+  def episode_metrics(self):
+    """The episode's figures beside the return (distance, flips, ...);
+    read at its end."""
+    return self.task.episode_metrics(self.physics)
+
+  @property
+  def flips(self):
+    """The task's flips so far this episode, read live (the option layer
+    counts those that begin at a switch of option)."""
+    return self.task.flips
 
   def _make_observation_updater(self):
     observables = self._task.observables

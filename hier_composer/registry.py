@@ -18,6 +18,7 @@ from hier_composer.environment import Environment
 from hier_composer.tasks.locomotion import Locomotion
 from hier_composer.tasks.locomotion import RewardWeights
 from hier_composer.tasks.obstacles import ObstacleCourse
+from hier_composer import validation as v
 from hier_composer.walkers.cheetah import Cheetah
 
 _COMMON = dict(
@@ -30,6 +31,9 @@ _COMMON = dict(
 )
 
 LAYOUTS = ('train', 'shifted', 'random')
+# The block pool's compiled size: a block may be drawn smaller, never larger.
+MAX_BLOCK_HEIGHT = 1.0
+MAX_BLOCK_LENGTH = 4.0
 
 TASK_DEFAULTS = {
     'run': dict(_COMMON),
@@ -62,40 +66,69 @@ TASK_DEFAULTS = {
 
 ALL_TASKS = tuple(TASK_DEFAULTS)
 
+_COMMON_RULES = dict(
+    time_limit=v.POSITIVE,
+    control_timestep=v.POSITIVE,
+    physics_timestep=v.POSITIVE,
+    reset_noise_scale=v.NONNEGATIVE,
+    reward_weights={name: v.FINITE for name in _COMMON['reward_weights']},
+)
+
+# What each setting accepts (hier_composer.validation); `load` checks every
+# keyword against these before building anything.
+TASK_RULES = {
+    'run': _COMMON_RULES,
+    'jump_high': _COMMON_RULES,
+    'jump_far': _COMMON_RULES,
+    'obstacles': dict(
+        _COMMON_RULES,
+        layout=v.one_of(*LAYOUTS),
+        train_layout_seed=v.NONNEGATIVE_INT,
+        num_blocks=v.NONNEGATIVE_INT,
+        first_block=v.NONNEGATIVE_RANGE,
+        spacing=v.NONNEGATIVE_RANGE,
+        block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
+        block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+        shift=v.NONNEGATIVE,
+        max_obstacle_distance=v.POSITIVE,
+        stuck_window=v.POSITIVE,
+        stuck_distance=v.NONNEGATIVE,
+        near_block_distance=v.NONNEGATIVE,
+    ),
+}
+
+
+def check_settings(task_name, settings, prefix=None):
+  """Raises `validation.ConfigError` naming the first bad setting of
+  `task_name` (any subset of its keywords; `random_state` too)."""
+  if task_name not in TASK_DEFAULTS:
+    raise v.ConfigError(f'unknown task {task_name!r}: expected one of {list(ALL_TASKS)}')
+  prefix = prefix or task_name
+  rules = dict(TASK_RULES[task_name], random_state=v.SEED)
+  v.check(settings, rules, prefix)
+  merged = dict(TASK_DEFAULTS[task_name], **settings)
+  steps = merged['control_timestep'] / merged['physics_timestep']
+  if abs(steps - round(steps)) > 1e-6:
+    raise v.ConfigError(
+        f"{prefix}.control_timestep={merged['control_timestep']!r}: expected a whole "
+        f"multiple of physics_timestep ({merged['physics_timestep']!r})")
+
 
 def _variation(value, name):
   """A number, or a (low, high) range as a uniform `Variation`."""
+  del name  # checked by TASK_RULES
   if np.ndim(value) == 0:
     return float(value)
-  if len(value) != 2 or value[0] > value[1]:
-    raise ValueError(f'{name}={value!r}: expected a number or a (low, high) '
-                     'pair with low <= high')
   low, high = float(value[0]), float(value[1])
   return low if low == high else distributions.Uniform(low, high)
-
-
-def _check_kwargs(task_name, kwargs):
-  if task_name not in TASK_DEFAULTS:
-    raise ValueError(f'unknown task {task_name!r}: expected one of {list(ALL_TASKS)}')
-  allowed = set(TASK_DEFAULTS[task_name]) | {'random_state'}
-  unknown = sorted(set(kwargs) - allowed)
-  if unknown:
-    raise ValueError(f'unknown argument(s) {unknown} for task {task_name!r}: '
-                     f'expected some of {sorted(allowed)}')
 
 
 def _build_arena(task_name, settings):
   if task_name != 'obstacles':
     return Floor()
   layout = settings['layout']
-  if layout not in LAYOUTS:
-    raise ValueError(f'unknown layout {layout!r}: expected one of {list(LAYOUTS)}')
   shift = float(settings['shift']) if layout == 'shifted' else 0.0
-  if shift < 0:
-    raise ValueError(f'shift={shift}: expected >= 0')
   num_blocks = settings['num_blocks']
-  if int(num_blocks) != num_blocks or num_blocks < 0:
-    raise ValueError(f'num_blocks={num_blocks!r}: expected an integer >= 0')
   return BlockCourse(
       num_blocks=int(num_blocks),
       first_block=_variation(settings['first_block'], 'first_block'),
@@ -104,7 +137,8 @@ def _build_arena(task_name, settings):
       length=_variation(settings['block_length'], 'block_length'),
       shift=distributions.Uniform(-shift, shift) if shift else 0.0,
       layout_seed=None if layout == 'random' else settings['train_layout_seed'],
-      max_blocks=max(int(num_blocks), 1))
+      max_blocks=max(int(num_blocks), 1),
+      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH)
 
 
 def load(task_name, **kwargs):
@@ -115,23 +149,17 @@ def load(task_name, **kwargs):
     **kwargs: any key of `TASK_DEFAULTS[task_name]`, and `random_state`
       (an int seed or a `np.random.RandomState`). `reward_weights` may name
       only the weights to change.
+
+  Raises:
+    validation.ConfigError (a ValueError): a keyword that is unknown or
+      breaks its rule in `TASK_RULES`, named in one line.
   """
-  _check_kwargs(task_name, kwargs)
+  check_settings(task_name, kwargs)
   settings = copy.deepcopy(TASK_DEFAULTS[task_name])
   random_state = kwargs.pop('random_state', None)
   weights = dict(settings['reward_weights'])
   weights.update(kwargs.pop('reward_weights', None) or {})
   settings.update(kwargs)
-  for key in ('time_limit', 'control_timestep', 'physics_timestep'):
-    if not settings[key] > 0:
-      raise ValueError(f'{key}={settings[key]!r}: expected a positive number of seconds')
-  if task_name == 'obstacles':
-    for key in ('max_obstacle_distance', 'stuck_window'):
-      if not settings[key] > 0:
-        raise ValueError(f'{key}={settings[key]!r}: expected a positive number')
-    for key in ('stuck_distance', 'near_block_distance'):
-      if not settings[key] >= 0:
-        raise ValueError(f'{key}={settings[key]!r}: expected a number >= 0')
   task_kwargs = dict(
       reward_weights=RewardWeights.from_mapping(weights),
       physics_timestep=settings['physics_timestep'],

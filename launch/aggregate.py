@@ -27,6 +27,7 @@ import shutil
 
 import numpy as np
 
+from launch import run_folder
 from launch import stats
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
@@ -148,14 +149,6 @@ def flips_table(groups):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
-def env_steps_per_agent_step(run_dir):
-  """Low-level env steps per agent step: N for the meta-controller, else 1."""
-  agent = _agent_config(run_dir)
-  if agent.get('name') != 'dqn_meta':
-    return 1
-  return agent.get('interrupt_every') or agent['steps_per_option']
-
-
 def env_steps_to_reach(run_dir, threshold):
   """Env steps at the run's first evaluation (eval.csv) with a mean return of
   at least `threshold`; None if none has."""
@@ -166,7 +159,7 @@ def env_steps_to_reach(run_dir, threshold):
   reached = np.flatnonzero(returns >= threshold)
   if not reached.size:
     return None
-  return int(steps[reached[0]]) * env_steps_per_agent_step(run_dir)
+  return int(steps[reached[0]])
 
 
 def pretraining_env_steps(run_dir):
@@ -218,7 +211,6 @@ def curves(groups, out):
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
   for method, run_dirs in sorted(_runs_by_method(groups).items()):
     grid, values = plot.seed_curves(run_dirs)
-    grid = grid * env_steps_per_agent_step(run_dirs[0])
     mean = values.mean(0)
     band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
                      for i in range(values.shape[1])])
@@ -279,9 +271,7 @@ def main():
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '
                  'the base rates in brackets):\n\n' + flips)
-  os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-  with open(f'{args.out}.md', 'w') as f:
-    f.write(markdown)
+  run_folder.write_text(f'{args.out}.md', markdown)
   curves(groups, f'{args.out}_curves.png')
   print(markdown)
 

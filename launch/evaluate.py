@@ -2,12 +2,16 @@ r"""Headless evaluation of a checkpoint: deterministic policy, N episodes.
 
     python launch/evaluate.py --checkpoint=runs/obstacles_ddpg_s0/checkpoint.pt \
         --episodes=100 --layout=shifted --json=results/eval.json --gif=roll.gif
+    python launch/evaluate.py --checkpoint=checkpoints/run.pt --task=obstacles \
+        --config.task.spacing='(5.0, 8.0)' --config.task.block_height='(0.3, 0.4)'
 
 Prints mean/std return and the episode metrics (distance, blocks cleared,
 stuck, upside down, flips and where they began; option usage under the
-option layer). The task is the checkpoint's own unless
---task or --layout say otherwise. Frames are rendered offscreen (EGL or
-OSMesa); no viewer, no display.
+option layer). The task is the checkpoint's own unless --task says
+otherwise; any of its settings can be overridden with --config.task.<key>
+(--layout is short for --config.task.layout). The outputs are checked
+before the first episode. Frames are rendered offscreen (EGL or OSMesa); no
+viewer, no display.
 """
 
 import os
@@ -18,37 +22,80 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
+import ml_collections
+from ml_collections import config_flags
+import torch
 
 from agents import checkpoint
-from launch import evaluation
+from launch import cli
+from launch import rollouts
+from launch import run_folder
+from launch.configs import experiment as experiment_config
+from launch.configs import tasks
+
+
+def _initial_config():
+  """The task config the --config.task.* overrides apply to: --task's, else
+  the checkpoint's (empty when the checkpoint cannot be read; main then
+  reports why)."""
+  task, path = cli.peek('task', None), cli.peek('checkpoint', None)
+  try:
+    if task is None and path is not None:
+      task_config = rollouts.load_config(path)[1].task
+    else:
+      task_config = tasks.get_config(task or 'run')
+  except (checkpoint.CheckpointError, experiment_config.ConfigError):
+    task_config = ml_collections.ConfigDict()
+  config = ml_collections.ConfigDict({'task': task_config})
+  cli.check_override_keys(config)
+  return config
+
 
 flags.DEFINE_string('checkpoint', None, 'Checkpoint file to evaluate.', required=True)
-flags.DEFINE_integer('episodes', 100, 'Episodes to run.')
-flags.DEFINE_integer('seed', 12345, 'Seed of the evaluation environment.')
+flags.DEFINE_integer('episodes', 100, 'Episodes to run (>= 1).')
+flags.DEFINE_integer('seed', experiment_config.EVALUATION_SEED,
+                     'Seed of the evaluation environment.')
 flags.DEFINE_string('task', None, 'Task (default: the checkpoint\'s).')
-flags.DEFINE_string('layout', None, 'Obstacle layout: train, shifted or random.')
+flags.DEFINE_string('layout', None, 'Obstacle layout: train, shifted or random '
+                    '(short for --config.task.layout).')
 flags.DEFINE_string('json', None, 'Write the results here as JSON.')
-flags.DEFINE_string('gif', None, 'Write a GIF of the first episode here.')
+flags.DEFINE_string('gif', None, 'Write a GIF of the first episode here (.gif).')
 flags.DEFINE_integer('gif_every', 2, 'Render every n-th control step into the GIF.')
 flags.DEFINE_float('gif_seconds', None, 'Only the first this many seconds of the episode '
                    'go into the GIF (default: all of it).')
+_CONFIG = config_flags.DEFINE_config_dict('config', _initial_config())
+
+
+def check_outputs(episodes, json_path, gif_path, gif_every):
+  """Raises ConfigError for an output that could not be written."""
+  if episodes < 1:
+    raise experiment_config.ConfigError(f'--episodes={episodes}: expected >= 1')
+  if gif_every < 1:
+    raise experiment_config.ConfigError(f'--gif_every={gif_every}: expected >= 1')
+  if gif_path and not gif_path.endswith('.gif'):
+    raise experiment_config.ConfigError(f'--gif={gif_path}: expected a .gif file name')
+  for flag, out in (('json', json_path), ('gif', gif_path)):
+    if out:
+      cli.check_writable(f'--{flag}', out)
 
 
 def main(argv):
   del argv
   f = flags.FLAGS
-  overrides = {'layout': f.layout} if f.layout else {}
-  try:
-    summary = evaluation.evaluate_checkpoint(f.checkpoint, f.episodes, f.seed, f.task, overrides,
-                                  gif=f.gif, gif_every=f.gif_every,
-                                  gif_seconds=f.gif_seconds)
-  except ValueError as e:
-    sys.exit(f'error: {e}')
+  torch.set_num_threads(1)
+  overrides = {k: v for k, v in _CONFIG.value.task.items() if k != 'name'}
+  if f.layout:
+    overrides['layout'] = f.layout
+  with cli.one_line_errors():
+    check_outputs(f.episodes, f.json, f.gif, f.gif_every)
+    summary = rollouts.evaluate_checkpoint(f.checkpoint, f.episodes, f.seed, f.task,
+                                           overrides, gif=f.gif, gif_every=f.gif_every,
+                                           gif_seconds=f.gif_seconds)
   for key, value in summary.items():
     if key != 'returns':
       print(f'{key:>22s}: {value}')
   if f.json:
-    checkpoint.save_json(f.json, summary)
+    run_folder.write_json(f.json, summary)
 
 
 if __name__ == '__main__':

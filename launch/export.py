@@ -18,24 +18,29 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
+import torch
 
 from agents import checkpoint
-from launch import evaluation
-from launch import experiment
+from launch import cli
+from launch import rollouts
+from launch import run_folder
+from launch.configs import experiment as experiment_config
 
 flags.DEFINE_string('workdir', None, 'Finished run folder.', required=True)
 flags.DEFINE_string('out', None, 'Exported checkpoint path (.pt).', required=True)
 flags.DEFINE_integer('episodes', 10, 'Evaluation episodes for the card.')
-flags.DEFINE_integer('seed', 54321, 'Seed of the card\'s evaluation.')
+flags.DEFINE_integer('seed', experiment_config.CARD_EVALUATION_SEED,
+                     'Seed of the card\'s evaluation.')
 
 
 def export(workdir, out, episodes, seed):
-  source = os.path.join(workdir, experiment.CHECKPOINT)
+  source = os.path.join(workdir, run_folder.CHECKPOINT)
   payload = checkpoint.load(source)
-  payload['state'] = {k: v for k, v in payload['state'].items() if k != 'replay'}
+  payload['state'] = policy_only(payload['state'])
   checkpoint.save(out, payload)
-  summary = evaluation.evaluate_checkpoint(out, episodes, seed)
-  command_file = os.path.join(workdir, 'command.txt')
+  summary = rollouts.evaluate_checkpoint(out, episodes, seed)
+  command_file = os.path.join(workdir, run_folder.COMMAND)
+  commands = open(command_file).read().splitlines() if os.path.exists(command_file) else []
   with open(out, 'rb') as f:
     digest = hashlib.sha256(f.read()).hexdigest()
   card = {
@@ -43,7 +48,8 @@ def export(workdir, out, episodes, seed):
       'sha256': digest,
       'agent': payload['agent'],
       'task': json.loads(payload['config'])['task'],
-      'command': open(command_file).read().strip() if os.path.exists(command_file) else None,
+      'command': commands[0] if commands else None,
+      'resumed_with': commands[1:],
       'seed': json.loads(payload['config'])['seed'],
       'env_steps': payload['progress']['step'],
       'wall_time_s': round(payload['progress']['wall_time'], 1),
@@ -51,17 +57,28 @@ def export(workdir, out, episodes, seed):
                      if k not in ('checkpoint', 'returns')},
       'evaluation_returns': summary['returns'],
   }
-  checkpoint.save_json(os.path.splitext(out)[0] + '.json', card)
+  run_folder.write_json(os.path.splitext(out)[0] + '.json', card)
   return card
+
+
+def policy_only(state):
+  """An agent state without its replay buffers (the meta-controller's
+  fine-tuned options' too)."""
+  state = {k: v for k, v in state.items() if k != 'replay'}
+  if 'options' in state:
+    state['options'] = {name: policy_only(s) for name, s in state['options'].items()}
+  return state
 
 
 def main(argv):
   del argv
   f = flags.FLAGS
-  try:
+  torch.set_num_threads(1)
+  with cli.one_line_errors():
+    if f.episodes < 1:
+      raise experiment_config.ConfigError(f'--episodes={f.episodes}: expected >= 1')
+    cli.check_writable('--out', f.out)
     card = export(f.workdir, f.out, f.episodes, f.seed)
-  except ValueError as e:
-    sys.exit(f'error: {e}')
   print(json.dumps(card['evaluation'], indent=2))
 
 

@@ -1,6 +1,9 @@
-"""Builds environments and agents from a config: the registry of agents."""
+"""Builds environments and agents from a config; `AGENTS` is the one
+registry of agent names."""
 
+import dataclasses
 import os
+import types
 
 import hier_composer
 
@@ -10,26 +13,29 @@ from agents.dqn import DQN
 from agents.meta import MetaController
 from agents.options import Option
 from agents.options import OptionEnvironment
+from launch.configs import a2c as a2c_config
+from launch.configs import ddpg as ddpg_config
+from launch.configs import dqn as dqn_config
+from launch.configs import dqn_meta as dqn_meta_config
 from launch.configs import tasks
 
-AGENTS = {'ddpg': DDPG, 'dqn': DQN, 'a2c': A2C, 'dqn_meta': MetaController}
+
+@dataclasses.dataclass(frozen=True)
+class AgentKind:
+  """An agent class, its config module (get_config, RULES, check,
+  experiment_overrides) and whether it acts through the option layer."""
+  agent_class: type
+  config: types.ModuleType
+  uses_options: bool = False
+
+
+AGENTS = {
+    'ddpg': AgentKind(DDPG, ddpg_config),
+    'dqn': AgentKind(DQN, dqn_config),
+    'a2c': AgentKind(A2C, a2c_config),
+    'dqn_meta': AgentKind(MetaController, dqn_meta_config, uses_options=True),
+}
 REPOSITORY_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def _agent_class(name):
-  if name not in AGENTS:
-    raise ValueError(f'config.agent.name={name!r}: expected one of {sorted(AGENTS)}')
-  return AGENTS[name]
-
-
-def validate_agent_config(agent_config):
-  _agent_class(agent_config.name)
-  for key, value in agent_config.items():
-    if key.endswith(('_lr', 'batch_size', 'replay_capacity')) and not value > 0:
-      raise ValueError(f'config.agent.{key}={value!r}: expected a positive number')
-  for key in ('gamma', 'tau'):
-    if key in agent_config and not 0 <= agent_config[key] <= 1:
-      raise ValueError(f'config.agent.{key}={agent_config[key]!r}: expected in [0, 1]')
 
 
 def observation_keys(config):
@@ -44,35 +50,38 @@ def resolve_path(path):
   return os.path.join(REPOSITORY_ROOT, path)
 
 
-def make_options(agent_config, env, seed):
-  """The meta-controller's options, in `option_paths` order; each with a
-  learner of its own seed when `finetune.enabled`."""
-  if not agent_config.option_paths:
-    raise ValueError('config.agent.option_paths is empty: expected checkpoint paths')
-  finetune = agent_config.finetune if agent_config.finetune.enabled else None
+def make_options(agent_config, env):
+  """The meta-controller's options, in `option_paths` order, each loaded
+  from its checkpoint."""
   return [Option(os.path.splitext(os.path.basename(path))[0], resolve_path(path),
-                 env.observation_spec(), env.action_spec(), finetune, seed + i)
-          for i, path in enumerate(agent_config.option_paths)]
+                 env.observation_spec(), env.action_spec())
+          for path in agent_config.option_paths]
 
 
-def make_environment(config, seed, options=None, training=False):
-  """The task's environment; for the meta-controller wrapped in the option
-  layer, over `options` if given (the training environment's, shared so
-  that evaluation sees the fine-tuned weights), else over new ones.
-  `training`: fine-tuned options explore and learn in it."""
+def make_environment(config, seed, explore=False):
+  """The task's environment, on its own; for an agent that uses options,
+  wrapped in the option layer over options loaded from their checkpoints.
+  `explore`: options that follow a learner explore (training)."""
   env = hier_composer.load(config.task.name, random_state=seed,
                            **tasks.load_kwargs(config.task))
-  if config.agent.name == 'dqn_meta':
-    if options is None:
-      options = make_options(config.agent, env, seed)
-    env = OptionEnvironment(env, options, config.agent.steps_per_option,
-                            config.agent.option_discount, config.agent.interrupt_every,
-                            learn=training)
+  if AGENTS[config.agent.name].uses_options:
+    env = OptionEnvironment(env, make_options(config.agent, env),
+                            config.agent.steps_per_option, config.agent.option_discount,
+                            config.agent.interrupt_every, explore=explore)
   return env
 
 
-def make_agent(config, env, seed):
-  extra = {'options': env.options} if config.agent.name == 'dqn_meta' else {}
-  return _agent_class(config.agent.name)(
-      env.observation_spec(), env.action_spec(), config.agent, seed,
-      observation_keys=observation_keys(config), **extra)
+def make_agent(config, env, seed, also_acting_in=()):
+  """The agent for `env`. An agent that uses options also makes the options
+  of `also_acting_in` (e.g. the evaluation environment) act with its
+  weights."""
+  kind = AGENTS[config.agent.name]
+  if not kind.uses_options:
+    return kind.agent_class(env.observation_spec(), env.action_spec(), config.agent, seed,
+                            observation_keys=observation_keys(config))
+  agent = kind.agent_class(env.observation_spec(), env.action_spec(), config.agent, seed,
+                           observation_keys=observation_keys(config), options=env.options,
+                           low_level_action_spec=env.environment.action_spec())
+  for other in also_acting_in:
+    agent.attach(other.options)
+  return agent

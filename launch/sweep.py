@@ -16,7 +16,7 @@ A sweep file defines `get_sweep()` returning a ConfigDict:
     evaluate_episodes episodes of each of those evaluations
     cpus, gpus        resources each run declares to Ray
 
-Each run is one call of `launch.experiment.run_experiment` (the entry point
+Each run is one call of `launch.loop.run_experiment` (the entry point
 of launch/train.py) in its own folder `<dir>/<run name>`. Re-running a sweep
 skips finished runs and resumes interrupted ones from their checkpoints; a
 failing run is reported with its error and the others go on.
@@ -24,7 +24,6 @@ failing run is reported with its error and the others go on.
 
 import importlib.util
 import itertools
-import json
 import os
 import re
 import sys
@@ -37,29 +36,31 @@ from absl import app
 from absl import flags
 from absl import logging
 
-from agents import checkpoint
-from launch import evaluation
-from launch import experiment
+from launch import cli
+from launch import loop
+from launch import rollouts
+from launch import run_folder
 from launch.configs import experiment as experiment_config
+from launch.configs.experiment import ConfigError
 
 RUN_SPEC = 'run.json'
 
 
 DEFAULTS = dict(grid={}, overrides={}, evaluate_on=(), evaluate_episodes=100,
-                evaluate_seed=12345, cpus=1, gpus=0)
+                evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0)
 
 
 def load_sweep(path):
   """The sweep file's `get_sweep()`, with the optional fields filled in."""
   if not os.path.exists(path):
-    raise ValueError(f'sweep file {path}: no such file')
+    raise ConfigError(f'sweep file {path}: no such file')
   spec = importlib.util.spec_from_file_location('sweep_file', path)
   module = importlib.util.module_from_spec(spec)
   spec.loader.exec_module(module)
   sweep = module.get_sweep()
   for key in ('agent', 'task'):
     if key not in sweep:
-      raise ValueError(f'sweep file {path}: get_sweep() has no {key!r}')
+      raise ConfigError(f'sweep file {path}: get_sweep() has no {key!r}')
   for key, value in DEFAULTS.items():
     if key not in sweep:
       sweep[key] = value
@@ -72,7 +73,7 @@ def _set(config, path, value):
   for key in parents:
     node = node[key]
   if leaf not in node:
-    raise ValueError(f'sweep override {path}: the config has no such key')
+    raise ConfigError(f'sweep override {path}: the config has no such key')
   node[leaf] = value
 
 
@@ -117,12 +118,12 @@ def build_config(sweep, assignment):
   for path, value in assignment.items():
     if path not in ('agent', 'task'):
       _set(config, path, value)
-  experiment.validate(config)
+  experiment_config.validate(config)
   return config
 
 
 def is_finished(run_dir, sweep):
-  needed = [experiment.RESULT] + [f'eval_{layout}.json' for layout in sweep.evaluate_on]
+  needed = [run_folder.RESULT] + [f'eval_{layout}.json' for layout in sweep.evaluate_on]
   return all(os.path.exists(os.path.join(run_dir, n)) for n in needed)
 
 
@@ -130,21 +131,19 @@ def run_one(sweep, name, assignment, sweep_dir):
   """Trains (or resumes) one run, then its extra evaluations."""
   run_dir = os.path.join(sweep_dir, name)
   config = build_config(sweep, assignment)
-  os.makedirs(run_dir, exist_ok=True)
-  with open(os.path.join(run_dir, RUN_SPEC), 'w') as f:
-    json.dump({'name': name, 'assignment': assignment, 'agent': config.agent.name,
-               'task': config.task.name, 'layout': config.task.get('layout'),
-               'seed': config.seed}, f, indent=2)
-  experiment.run_experiment(config, run_dir, resume=True,
-                            command=f'python launch/sweep.py ({name})')
+  run_folder.write_json(os.path.join(run_dir, RUN_SPEC), {
+      'name': name, 'assignment': assignment, 'agent': config.agent.name,
+      'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed})
+  loop.run_experiment(config, run_dir, resume=True,
+                      command=f'python launch/sweep.py ({name})')
   for layout in sweep.evaluate_on:
     out = os.path.join(run_dir, f'eval_{layout}.json')
     if os.path.exists(out):
       continue
-    summary = evaluation.evaluate_checkpoint(
-        os.path.join(run_dir, experiment.CHECKPOINT), sweep.evaluate_episodes,
+    summary = rollouts.evaluate_checkpoint(
+        os.path.join(run_dir, run_folder.CHECKPOINT), sweep.evaluate_episodes,
         seed=sweep.evaluate_seed, task_overrides={'layout': layout})
-    checkpoint.save_json(out, summary)
+    run_folder.write_json(out, summary)
   return name
 
 
@@ -188,10 +187,10 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
 
 def _ray_task(sweep_dict, name, assignment, sweep_dir):
   import ml_collections  # pylint: disable=g-import-not-at-top
-  import torch  # pylint: disable=g-import-not-at-top
-  torch.set_num_threads(1)
+  sweep = ml_collections.ConfigDict(sweep_dict)
   try:
-    run_one(ml_collections.ConfigDict(sweep_dict), name, assignment, sweep_dir)
+    loop.configure_torch_threads(build_config(sweep, assignment))
+    run_one(sweep, name, assignment, sweep_dir)
     return True, ''
   except Exception:  # pylint: disable=broad-except  (reported, the sweep goes on)
     return False, traceback.format_exc()
@@ -210,10 +209,8 @@ def main(argv):
   f = flags.FLAGS
   sweep_dir = f.dir or os.path.join(
       'runs', os.path.splitext(os.path.basename(f.sweep))[0])
-  try:
+  with cli.one_line_errors():
     errors = run_sweep(f.sweep, sweep_dir, f.ray_address, f.num_cpus, f.only)
-  except ValueError as e:
-    sys.exit(f'error: {e}')
   if errors:
     sys.exit(f'error: {len(errors)} run(s) failed: {sorted(errors)} (see the log above)')
   print(f'{sweep_dir}: all runs finished')

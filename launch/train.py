@@ -7,7 +7,10 @@ r"""Trains an agent on a task: flags -> config -> `run_experiment`.
 
 Any config field can be overridden with --config.<path>=<value>. A bad
 override (unknown key, wrong type, invalid value) exits non-zero with one
-line naming it, before anything is written.
+line naming it, before anything is written. `--resume` continues the run in
+--workdir with the same config (only --config.total_steps may grow).
+Ctrl-C or SIGTERM finishes the episode in progress, writes a checkpoint and
+exits.
 """
 
 import os
@@ -24,48 +27,21 @@ from absl import logging
 from ml_collections import config_flags
 
 import hier_composer
-from launch import experiment
+from launch import cli
+from launch import loop
 from launch.configs import experiment as experiment_config
 
 
-def _peek(name, default):
-  """--task / --agent are needed to build the config the overrides apply to."""
-  for i, arg in enumerate(sys.argv):
-    if arg.startswith(f'--{name}='):
-      return arg.split('=', 1)[1]
-    if arg == f'--{name}' and i + 1 < len(sys.argv):
-      return sys.argv[i + 1]
-  return default
-
-
-def _check_override_keys(config):
-  """config_flags raises a traceback on an unknown key; say it in one line."""
-  for arg in sys.argv[1:]:
-    if not arg.startswith('--config.'):
-      continue
-    path = arg[len('--config.'):].split('=', 1)[0].split('.')
-    node = config
-    for depth, key in enumerate(path):
-      if not hasattr(node, 'keys') or key not in node:
-        where = '.'.join(['config'] + path[:depth])
-        choices = sorted(node.keys()) if hasattr(node, 'keys') else []
-        sys.exit(f"error: unknown config key --config.{'.'.join(path)}: {where} "
-                 f'has {choices}')
-      node = node[key]
-
-
 def _initial_config():
-  task, agent = _peek('task', 'run'), _peek('agent', 'ddpg')
-  try:
+  task, agent = cli.peek('task', 'run'), cli.peek('agent', 'ddpg')
+  with cli.one_line_errors():
     config = experiment_config.get_config(task, agent)
-  except ValueError as e:
-    sys.exit(f'error: {e}')
-  _check_override_keys(config)
+  cli.check_override_keys(config)
   return config
 
 
 flags.DEFINE_enum('task', 'run', list(hier_composer.ALL_TASKS), 'Task to train on.')
-flags.DEFINE_enum('agent', 'ddpg', list(experiment_config.AGENT_CONFIGS), 'Agent.')
+flags.DEFINE_enum('agent', 'ddpg', list(experiment_config.agent_names()), 'Agent.')
 flags.DEFINE_integer('seed', None, 'Seed (overrides config.seed).')
 flags.DEFINE_string('workdir', None, 'Run folder (default runs/<task>_<agent>_s<seed>).')
 flags.DEFINE_bool('resume', False, 'Continue the run in --workdir from its checkpoint.')
@@ -79,15 +55,24 @@ def main(argv):
     config.seed = flags.FLAGS.seed
   workdir = flags.FLAGS.workdir or os.path.join(
       'runs', f'{config.task.name}_{config.agent.name}_s{config.seed}')
-  try:
-    command = ' '.join(['python', 'launch/train.py'] + [shlex.quote(a) for a in sys.argv[1:]])
-    summary = experiment.run_experiment(config, workdir, resume=flags.FLAGS.resume,
-                                        command=command)
-  except (ValueError, FloatingPointError) as e:
-    sys.exit(f'error: {e}')
+  command = ' '.join(['python', 'launch/train.py'] + [shlex.quote(a) for a in sys.argv[1:]])
+  with cli.one_line_errors():
+    experiment_config.validate(config)
+    loop.configure_torch_threads(config)
+    try:
+      summary = loop.run_experiment(config, workdir, resume=flags.FLAGS.resume,
+                                    command=command)
+    except loop.RunInterrupted as e:
+      print(e, file=sys.stderr)
+      sys.exit(128 + e.signum)
+  if summary['already_finished']:
+    print(f"{workdir}: already finished at env step {summary['steps']} (return "
+          f"{summary['return_mean']:.1f} +- {summary['return_std']:.1f}); pass a larger "
+          '--config.total_steps to train on')
+    return
   logging.info('done: %s', {k: v for k, v in summary.items() if k != 'returns'})
   print(f"{workdir}: return {summary['return_mean']:.1f} +- {summary['return_std']:.1f} "
-        f"over {summary['episodes']} episodes after {summary['steps']} steps")
+        f"over {summary['episodes']} episodes after {summary['steps']} env steps")
 
 
 if __name__ == '__main__':

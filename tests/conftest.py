@@ -7,7 +7,8 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 # pylint: disable=wrong-import-position
 import pytest
 
-from launch import experiment
+from launch import loop
+from launch import run_folder
 from launch.configs import experiment as experiment_config
 
 
@@ -27,5 +28,5 @@ def tiny_config(task='run', agent='ddpg', steps=300, **task_overrides):
 def tiny_ddpg_run(tmp_path_factory):
   """A finished 300-step DDPG run on `run`: its workdir."""
   workdir = tmp_path_factory.mktemp('tiny_ddpg')
-  experiment.run_experiment(tiny_config(), workdir, command='python launch/train.py (tiny)')
+  loop.run_experiment(tiny_config(), workdir, command='python launch/train.py (tiny)')
   return workdir

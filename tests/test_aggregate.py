@@ -56,8 +56,6 @@ def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
   assert sorted(m for m, _ in groups) == ['dqn_meta (trained on train)',
                                           'dqn_meta+finetune (trained on train)',
                                           'dqn_meta+interrupt5 (trained on train)']
-  assert aggregate.env_steps_per_agent_step(tmp_path / 'cut' / 's0') == 5
-  assert aggregate.env_steps_per_agent_step(tmp_path / 'frozen' / 's0') == 10
 
 
 def _eval_csv(run_dir, rows):
@@ -66,7 +64,7 @@ def _eval_csv(run_dir, rows):
       + ''.join(f'{step},5,{ret},0.0\n' for step, ret in rows))
 
 
-def test_env_steps_to_reach_counts_low_level_steps_and_pretraining(tmp_path, monkeypatch):
+def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatch):
   monkeypatch.chdir(tmp_path)
   (tmp_path / 'checkpoints').mkdir()
   for name, steps in (('a', 1000), ('b', 2500)):
@@ -77,11 +75,12 @@ def test_env_steps_to_reach_counts_low_level_steps_and_pretraining(tmp_path, mon
   _fake_run(tmp_path / 'sweep', 'm0', 'dqn_meta', 'train', {'train': [1]}, meta)
   _fake_run(tmp_path / 'sweep', 'm1', 'dqn_meta', 'train', {'train': [1]}, meta)
   _fake_run(tmp_path / 'sweep', 'd0', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
-  _eval_csv(tmp_path / 'sweep' / 'm0', [(100, 50), (200, 120), (300, 90)])
-  _eval_csv(tmp_path / 'sweep' / 'm1', [(100, 10), (200, 20), (300, 110)])
+  # eval.csv counts env steps for every agent, the meta-controller included.
+  _eval_csv(tmp_path / 'sweep' / 'm0', [(1000, 50), (2000, 120), (3000, 90)])
+  _eval_csv(tmp_path / 'sweep' / 'm1', [(1000, 10), (2000, 20), (3000, 110)])
   _eval_csv(tmp_path / 'sweep' / 'd0', [(1000, 10), (2000, 300)])
   run = tmp_path / 'sweep' / 'm0'
-  assert aggregate.env_steps_to_reach(run, 100) == 2000  # meta steps x 10
+  assert aggregate.env_steps_to_reach(run, 100) == 2000
   assert aggregate.env_steps_to_reach(run, 121) is None
   assert aggregate.pretraining_env_steps(run) == 3500
   assert aggregate.pretraining_env_steps(tmp_path / 'sweep' / 'd0') == 0

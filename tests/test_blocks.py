@@ -1,9 +1,11 @@
 """The block course: layouts, and a geom pool that moves without recompiling."""
 
+from dm_control.composer.variation import distributions
 import numpy as np
 import pytest
 
 import hier_composer
+from hier_composer.arenas.blocks import BlockCourse
 from hier_composer.arenas.blocks import Layout
 
 
@@ -108,5 +110,10 @@ def test_layout_bigger_than_the_pool_is_rejected():
 
 
 def test_block_taller_than_the_pool_is_rejected():
+  # By the task's settings, before anything is built ...
+  with pytest.raises(hier_composer.ConfigError, match=r'block_height=\(0.5, 1.5\)'):
+    hier_composer.load('obstacles', block_height=(0.5, 1.5), random_state=0)
+  # ... and by the arena itself, for a course built without them.
+  arena = BlockCourse(num_blocks=3, height=distributions.Uniform(0.5, 1.5), max_height=1.0)
   with pytest.raises(ValueError, match='block height'):
-    hier_composer.load('obstacles', block_height=(0.5, 1.5), random_state=0).reset()
+    arena.draw_layout(np.random.RandomState(0))

@@ -6,7 +6,7 @@ import torch
 
 import hier_composer
 from agents.ddpg import DDPG
-from launch import evaluation
+from launch import rollouts
 from launch.configs import ddpg as ddpg_config
 from tests.test_dqn import _train
 
@@ -33,7 +33,7 @@ def test_ddpg_learns_to_run_within_a_few_thousand_steps():
   _train(env, agent, 8_000)
   def mean_return(policy):
     eval_env = hier_composer.load('run', random_state=100, time_limit=25.0)
-    return np.mean(evaluation.evaluate(eval_env, policy, 3)['returns'])
+    return np.mean(rollouts.evaluate(eval_env, policy, 3)['returns'])
   random_return, trained = mean_return(_RandomPolicy(0)), mean_return(agent)
   # Random actions score about -150 over 500 steps (control cost, no net
   # progress); +120 over them is 0.25 m/s more forward speed on average.

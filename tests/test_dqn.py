@@ -6,7 +6,7 @@ import pytest
 from agents.core import Transition
 from agents.dqn import DQN
 from launch.configs import dqn as dqn_config
-from launch import evaluation
+from launch import rollouts
 from tests.toy_envs import Chain, PointTarget
 
 
@@ -34,9 +34,9 @@ def _config():
 def test_dqn_solves_the_chain(seed):
   env = Chain()
   agent = DQN(env.observation_spec(), env.action_spec(), _config(), seed)
-  before = evaluation.evaluate(env, agent, 1)['returns'][0]
+  before = rollouts.evaluate(env, agent, 1)['returns'][0]
   _train(env, agent, 4_000)
-  after = evaluation.evaluate(env, agent, 1)['returns'][0]
+  after = rollouts.evaluate(env, agent, 1)['returns'][0]
   assert after == pytest.approx(env.optimal_return)
   assert before < env.optimal_return - 0.5
 

@@ -4,13 +4,15 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 from PIL import Image
 
 from agents import checkpoint
-from launch import evaluation
-from launch import experiment
+from launch import rollouts
+from launch import loop
+from launch import run_folder
 from launch import export
 from tests.conftest import tiny_config
 
@@ -37,8 +39,8 @@ def test_evaluate_cli_writes_json_and_gif_on_another_task(tiny_ddpg_run, tmp_pat
 
 def test_evaluation_is_deterministic(tiny_ddpg_run):
   path = tiny_ddpg_run / 'checkpoint.pt'
-  a = evaluation.evaluate_checkpoint(path, 2, seed=5)
-  b = evaluation.evaluate_checkpoint(path, 2, seed=5)
+  a = rollouts.evaluate_checkpoint(path, 2, seed=5)
+  b = rollouts.evaluate_checkpoint(path, 2, seed=5)
   assert a['returns'] == b['returns']
 
 
@@ -48,7 +50,48 @@ def test_bad_task_override_is_one_clear_line(tiny_ddpg_run):
        f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}', '--layout=train'],
       capture_output=True, text=True, timeout=120)
   assert result.returncode != 0
-  assert "task 'run' has no setting 'layout'" in result.stderr.strip().splitlines()[-1]
+  assert result.stderr.strip().splitlines()[-1].startswith(
+      "error: config.task.layout: task 'run' has no such setting")
+
+
+def _evaluate_cli(*args, timeout=120):
+  return subprocess.run([sys.executable, os.path.join(ROOT, 'launch', 'evaluate.py'), *args],
+                        capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.parametrize('flag,message', [
+    ('--episodes=0', '--episodes=0: expected >= 1'),
+    ('--gif={tmp}/file.txt/roll.gif', 'cannot write into'),
+    ('--gif={tmp}/roll.png', 'expected a .gif file name'),
+    ('--json={tmp}', 'is a folder'),
+])
+def test_evaluate_checks_its_outputs_before_the_first_episode(tiny_ddpg_run, tmp_path,
+                                                              flag, message):
+  (tmp_path / 'file.txt').write_text('not a folder')
+  started = time.time()
+  result = _evaluate_cli(f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}',
+                         '--episodes=50', flag.format(tmp=tmp_path))
+  assert result.returncode != 0
+  lines = result.stderr.strip().splitlines()
+  assert message in lines[-1] and lines[-1].startswith('error: '), result.stderr
+  assert 'Traceback' not in result.stderr
+  assert time.time() - started < 60   # not after 50 episodes
+  assert sorted(os.listdir(tmp_path)) == ['file.txt']
+
+
+def test_evaluate_takes_any_task_setting(tiny_ddpg_run, tmp_path):
+  out = tmp_path / 'eval.json'
+  result = _evaluate_cli(f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}', '--episodes=1',
+                         '--task=obstacles', '--config.task.block_height=(0.6, 0.7)',
+                         '--config.task.first_block=(1.0, 1.0)', '--config.task.time_limit=2.0',
+                         f'--json={out}')
+  assert result.returncode == 0, result.stderr
+  summary = json.loads(out.read_text())
+  assert summary['task'] == 'obstacles' and summary['returns']
+  bad = _evaluate_cli(f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}', '--task=obstacles',
+                      '--config.task.spacing=(-1.0, 2.0)')
+  assert bad.returncode != 0
+  assert 'config.task.spacing=(-1.0, 2.0): expected' in bad.stderr.strip().splitlines()[-1]
 
 
 def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
@@ -67,15 +110,15 @@ def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
 
 def test_missing_checkpoint_is_named(tmp_path):
   with pytest.raises(checkpoint.CheckpointError, match='nope.pt: no such file'):
-    evaluation.evaluate_checkpoint(tmp_path / 'nope.pt', 1, seed=0)
+    rollouts.evaluate_checkpoint(tmp_path / 'nope.pt', 1, seed=0)
 
 
 def test_meta_gif_shows_every_env_step_of_the_first_seconds(tmp_path):
   config = tiny_config('obstacles', 'dqn_meta', steps=20)
   config.agent.update(learning_starts=10, batch_size=8, hidden_sizes=(16, 16))
-  experiment.run_experiment(config, tmp_path / 'meta')
+  loop.run_experiment(config, tmp_path / 'meta')
   gif = tmp_path / 'meta.gif'
-  evaluation.evaluate_checkpoint(tmp_path / 'meta' / 'checkpoint.pt', 2, seed=0, gif=gif,
+  rollouts.evaluate_checkpoint(tmp_path / 'meta' / 'checkpoint.pt', 2, seed=0, gif=gif,
                                  gif_every=5, gif_seconds=2.0)
   # 2 s of 0.05 s env steps, every 5th one, plus the reset: 9 frames, though
   # a meta step lasts 10 env steps.

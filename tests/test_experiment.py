@@ -12,7 +12,11 @@ import pytest
 import torch
 
 from agents import checkpoint
-from launch import experiment
+from launch import cli
+from launch import factory
+from launch.configs.experiment import ConfigError
+from launch import loop
+from launch import run_folder
 from launch.configs import experiment as experiment_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -33,31 +37,41 @@ def _train(workdir, *extra):
 
 
 def _state(workdir):
-  return checkpoint.load(os.path.join(workdir, experiment.CHECKPOINT))['state']
+  return checkpoint.load(os.path.join(workdir, run_folder.CHECKPOINT))['state']
 
 
-@pytest.mark.parametrize('sig', [signal.SIGKILL, signal.SIGTERM])
+@pytest.mark.parametrize('sig', [signal.SIGKILL, signal.SIGTERM, signal.SIGINT])
 def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, sig):
   reference, killed = tmp_path / 'reference', tmp_path / 'killed'
   assert _train(reference).wait(timeout=300) == 0
   process = _train(killed)
-  checkpoint_file = killed / experiment.CHECKPOINT
+  checkpoint_file = killed / run_folder.CHECKPOINT
   deadline = time.time() + 300
   while not checkpoint_file.exists() and time.time() < deadline:
     time.sleep(0.02)
+  first_checkpoint = checkpoint.load(checkpoint_file)['progress']['step']
   process.send_signal(sig)
-  process.wait(timeout=60)
-  assert not (killed / experiment.RESULT).exists(), 'the run finished before the kill'
+  _, err = process.communicate(timeout=60)
+  assert not (killed / run_folder.RESULT).exists(), 'the run finished before the kill'
   killed_at = checkpoint.load(checkpoint_file)['progress']['step']
   assert killed_at < 1500
+  if sig != signal.SIGKILL:
+    # The episode in progress finishes, then a checkpoint: nothing is lost.
+    assert process.returncode == 128 + sig
+    lines = err.strip().splitlines()
+    assert f'stopped by {signal.Signals(sig).name} at env step {killed_at}' in lines[-1]
+    assert 'Traceback' not in err
+    with open(killed / run_folder.EPISODES_CSV) as f:
+      assert int(list(csv.DictReader(f))[-1]['step']) == killed_at
+    assert killed_at >= first_checkpoint
 
   assert _train(killed, '--resume').wait(timeout=300) == 0
   for name, tensor in _state(reference)['actor'].items():
     torch.testing.assert_close(_state(killed)['actor'][name], tensor, rtol=0, atol=0)
-  ref_result = json.loads((reference / experiment.RESULT).read_text())
-  res_result = json.loads((killed / experiment.RESULT).read_text())
+  ref_result = json.loads((reference / run_folder.RESULT).read_text())
+  res_result = json.loads((killed / run_folder.RESULT).read_text())
   assert res_result['returns'] == ref_result['returns']
-  with open(reference / experiment.EPISODES_CSV) as a, open(killed / experiment.EPISODES_CSV) as b:
+  with open(reference / run_folder.EPISODES_CSV) as a, open(killed / run_folder.EPISODES_CSV) as b:
     ref_rows = [r[:4] for r in csv.reader(a)]
     res_rows = [r[:4] for r in csv.reader(b)]
   assert res_rows == ref_rows  # no duplicated or missing episodes
@@ -68,7 +82,7 @@ def test_outputs_and_refusal_to_overwrite(tmp_path):
   process = _train(workdir, '--config.total_steps=300')
   _, err = process.communicate(timeout=300)
   assert process.returncode == 0, err
-  assert sorted(os.listdir(workdir)) == ['checkpoint.pt', 'command.txt', 'config.json', 'episodes.csv',
+  assert sorted(os.listdir(workdir)) == ['.lock', 'checkpoint.pt', 'command.txt', 'config.json', 'episodes.csv',
                                          'eval.csv', 'result.json']
   with open(workdir / 'episodes.csv') as f:
     rows = list(csv.DictReader(f))
@@ -79,37 +93,106 @@ def test_outputs_and_refusal_to_overwrite(tmp_path):
   again = _train(workdir, '--config.total_steps=300')
   _, err = again.communicate(timeout=300)
   assert again.returncode != 0 and 'pass --resume' in err
+  assert 'Traceback' not in err
 
 
 def test_resuming_with_another_observation_size_fails_clearly(tmp_path):
   workdir = tmp_path / 'run'
   assert _train(workdir, '--config.total_steps=300').wait(timeout=300) == 0
-  os.remove(workdir / experiment.RESULT)
+  os.remove(workdir / run_folder.RESULT)
+  process = _train(workdir, '--resume', '--config.agent.observation_keys=("walker/joints_pos",)')
+  _, err = process.communicate(timeout=300)
+  assert process.returncode != 0
+  assert 'config.agent.observation_keys (saved None' in err.strip().splitlines()[-1]
+  # Without the saved config, the checkpoint's own description still says it.
+  os.remove(workdir / run_folder.CONFIG)
   process = _train(workdir, '--resume', '--config.agent.observation_keys=("walker/joints_pos",)')
   _, err = process.communicate(timeout=300)
   assert process.returncode != 0
   assert 'observation spec differs: saved 17 numbers' in err.strip().splitlines()[-1]
 
 
-@pytest.mark.parametrize('override,message', [
+BAD_OVERRIDES = [
     ('--config.agent.actor_lrr=1', 'unknown config key --config.agent.actor_lrr'),
     ('--config.total_steps=abc', 'config.total_steps'),
-    ('--config.agent.tau=2.0', 'config.agent.tau=2.0: expected in [0, 1]'),
+    ('--config.agent.tau=2.0', 'config.agent.tau=2.0: expected a number in [0, 1]'),
     ('--config.task.layout=train', 'unknown config key --config.task.layout'),
-    ('--config.agent.exploration=boltzmann', "exploration='boltzmann'"),
-])
+    ('--config.agent.exploration=boltzmann',
+     "config.agent.exploration='boltzmann': expected one of ['param', 'gaussian', 'ou']"),
+    ('--config.agent.hidden_sizes=(64,abc)', 'config.agent.hidden_sizes='),
+    ('--config.agent.hidden_sizes=(64,-3)', 'config.agent.hidden_sizes=(64, -3): expected a '
+     'non-empty tuple of integers >= 1'),
+    ('--config.agent.hidden_sizes=(0,)', 'config.agent.hidden_sizes=(0,): expected'),
+    ('--config.agent.hidden_sizes=()', 'config.agent.hidden_sizes=(): expected'),
+    ('--config.agent.updates_per_step=0', 'config.agent.updates_per_step=0: expected an integer >= 1'),
+    ('--config.eval_episodes=0', 'config.eval_episodes=0: expected an integer >= 1'),
+    ('--config.torch_threads=0', 'config.torch_threads=0: expected an integer >= 1'),
+    ('--config.agent.critic_lr=inf', 'config.agent.critic_lr=inf: expected a finite number > 0'),
+    ('--config.agent.replay_capacity=16', 'config.agent.replay_capacity=16: expected >= config.agent.batch_size (256)'),
+    ('--config.task.reward_weights.control=nan', 'config.task.reward_weights.control=nan'),
+    ('--config.task.reset_noise_scale=-1.0', 'config.task.reset_noise_scale=-1.0'),
+]
+
+
+@pytest.mark.parametrize('override,message', BAD_OVERRIDES)
 def test_bad_overrides_exit_with_one_line_and_write_nothing(tmp_path, override, message):
   workdir = tmp_path / 'never'
-  process = _train(workdir, override)
+  # Only the bad override: config_flags concatenates a tuple given twice.
+  process = subprocess.Popen([sys.executable, os.path.join(ROOT, 'launch', 'train.py'),
+                              '--task=run', '--agent=ddpg', f'--workdir={workdir}', override],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
   _, err = process.communicate(timeout=120)
   assert process.returncode != 0
   lines = [l for l in err.strip().splitlines() if 'Deprecat' not in l and l.strip()]
-  assert message in lines[0] or message in lines[-1], err
+  assert message in lines[0] and 'Traceback' not in err, err
+  if 'abc' not in override or 'hidden_sizes' in override:  # absl's own parse errors add a hint line
+    assert len(lines) == 1 and lines[0].startswith('error: '), err
   assert not workdir.exists()
+
+
+@pytest.mark.parametrize('override,message', [
+    ('--config.agent.finetune.actor_lr=-1', 'config.agent.finetune.actor_lr=-1'),
+    ('--config.agent.finetune.batch_size=0', 'config.agent.finetune.batch_size=0'),
+    ('--config.agent.interrupt_every=10', 'config.agent.interrupt_every=10: expected 0 (off) or 1..9'),
+    ('--config.agent.option_paths=()', 'config.agent.option_paths=(): expected a non-empty tuple'),
+])
+def test_bad_nested_meta_overrides_exit_with_one_line(tmp_path, override, message):
+  workdir = tmp_path / 'never'
+  result = subprocess.run([sys.executable, os.path.join(ROOT, 'launch', 'train.py'),
+                           '--task=obstacles', '--agent=dqn_meta', f'--workdir={workdir}',
+                           override], capture_output=True, text=True, timeout=120)
+  assert result.returncode != 0
+  lines = [l for l in result.stderr.strip().splitlines() if l.strip()]
+  assert len(lines) == 1 and message in lines[0], result.stderr
+  assert not workdir.exists()
+
+
+def test_every_config_key_has_a_rule_and_the_defaults_pass():
+  for agent in experiment_config.agent_names():
+    config = experiment_config.get_config('obstacles', agent)
+    experiment_config.validate(config)
+    rules = factory.AGENTS[agent].config.RULES
+
+    def walk(node, rule, where):
+      assert set(node) == set(rule), (where, sorted(set(node) ^ set(rule)))
+      for key, value in node.items():
+        if hasattr(value, 'keys'):
+          walk(value, rule[key], f'{where}.{key}')
+    walk(config.agent, rules, agent)
+    assert set(config) == set(experiment_config.RULES) | {'task', 'agent'}
+
+
+def test_only_bad_input_is_one_line_other_errors_keep_their_traceback():
+  with pytest.raises(SystemExit, match='error: config.x=1: expected'):
+    with cli.one_line_errors():
+      raise ConfigError('config.x=1: expected something')
+  with pytest.raises(ValueError, match='a bug'):   # not turned into one line
+    with cli.one_line_errors():
+      raise ValueError('a bug deep in training')
 
 
 def test_config_validation_names_the_key():
   config = experiment_config.get_config('run', 'ddpg')
   config.eval_every = 0
-  with pytest.raises(ValueError, match='config.eval_every=0'):
-    experiment.validate(config)
+  with pytest.raises(ConfigError, match='config.eval_every=0'):
+    experiment_config.validate(config)

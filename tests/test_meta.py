@@ -1,5 +1,6 @@
 """The meta-controller on the shipped primitives: out of the box, and learning."""
 
+import csv
 import os
 import signal
 import subprocess
@@ -11,15 +12,18 @@ import pytest
 import torch
 
 import hier_composer
+from agents.core import Transition
 from agents.dqn import DQN
 from agents.options import Option
 from agents.options import OptionEnvironment
 from agents import checkpoint
-from launch import evaluation
-from launch import experiment
+from launch import rollouts
+from launch import loop
+from launch import run_folder
 from launch import factory
 from launch.configs import dqn_meta
 from launch.configs import experiment as experiment_config
+from tests.conftest import tiny_config
 from tests.test_dqn import _train
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -46,8 +50,8 @@ def test_train_dqn_meta_works_with_no_flags_but_size(tmp_path, extra):
   workdir = tmp_path / 'meta'
   result = subprocess.run(
       [sys.executable, os.path.join(ROOT, 'launch', 'train.py'), '--task=obstacles',
-       '--agent=dqn_meta', f'--workdir={workdir}', '--config.total_steps=120',
-       '--config.eval_every=120', '--config.eval_episodes=1',
+       '--agent=dqn_meta', f'--workdir={workdir}', '--config.total_steps=1200',
+       '--config.eval_every=1200', '--config.eval_episodes=1',
        '--config.task.time_limit=10.0', '--config.agent.learning_starts=50', *extra],
       capture_output=True, text=True, timeout=300, cwd=tmp_path)  # not the repo root
   assert result.returncode == 0, result.stderr
@@ -67,9 +71,9 @@ def test_dqn_learns_to_pick_the_running_option_on_flat_ground():
   env = meta_env(0)
   agent = DQN(env.observation_spec(), env.action_spec(), config, seed=0)
   _train(env, agent, 1_500)
-  learned = np.mean(evaluation.evaluate(meta_env(1), agent, 3)['returns'])
-  always_run = np.mean(evaluation.evaluate(meta_env(1), _Always(0), 3)['returns'])
-  always_jump = np.mean(evaluation.evaluate(meta_env(1), _Always(1), 3)['returns'])
+  learned = np.mean(rollouts.evaluate(meta_env(1), agent, 3)['returns'])
+  always_run = np.mean(rollouts.evaluate(meta_env(1), _Always(0), 3)['returns'])
+  always_jump = np.mean(rollouts.evaluate(meta_env(1), _Always(1), 3)['returns'])
   assert always_run > always_jump + 100
   assert learned >= 0.9 * always_run, (learned, always_run, always_jump)
 
@@ -77,7 +81,7 @@ def test_dqn_learns_to_pick_the_running_option_on_flat_ground():
 def _finetune_config(steps):
   config = experiment_config.get_config('obstacles', 'dqn_meta')
   config.task.time_limit = 5.0                     # 100 env steps: 10 meta steps
-  config.update(total_steps=steps, eval_every=steps, checkpoint_every=30,
+  config.update(total_steps=steps, eval_every=steps, checkpoint_every=300,
                 eval_episodes=1, log_every=steps)
   config.agent.update(learning_starts=20, batch_size=16, hidden_sizes=(32, 32))
   config.agent.finetune.update(enabled=True, learning_starts=64, batch_size=32,
@@ -85,37 +89,34 @@ def _finetune_config(steps):
   return config
 
 
-def _weights(module):
-  return {k: v.clone() for k, v in module.state_dict().items()}
-
-
 def test_finetuning_trains_the_options_and_the_checkpoint_carries_them(tmp_path):
-  experiment.run_experiment(_finetune_config(60), tmp_path / 'a')
+  config = _finetune_config(600)
+  loop.run_experiment(config, tmp_path / 'a')
   path = tmp_path / 'a' / 'checkpoint.pt'
   saved = checkpoint.load(path)['state']['options']
   assert sorted(saved) == ['jump_far', 'jump_high', 'run']
   # Every low-level step of training went to the option that ran it.
   assert sum(s['steps'] for s in saved.values()) == 600
-  agent, env, _ = evaluation.load_agent(path)
+  agent, env, _ = rollouts.load_agent(path)
   trained = 0
   for option in env.options:
-    assert option.policy is option.learner.actor      # acts with the learner's weights
+    learner = agent.learners[option.name]
+    assert option.actor is learner.actor      # acts with the learner's weights
     shipped = checkpoint.load(option.path)['state']
     state = saved[option.name]
     for key, value in state['actor'].items():
-      assert torch.equal(option.policy.state_dict()[key], value)
-    if state['updates'] > option.finetune.critic_warmup:
+      assert torch.equal(option.actor.state_dict()[key], value)
+    if state['updates'] > config.agent.finetune.critic_warmup:
       trained += 1
       assert any(not torch.equal(shipped['actor'][k], v) for k, v in state['actor'].items())
       assert any(not torch.equal(shipped['critic'][k], v) for k, v in state['critic'].items())
   assert trained >= 1
-  assert agent.options == env.options
 
 
 def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_path):
   flags = ['--task=obstacles', '--agent=dqn_meta', '--config.task.time_limit=5.0',
-           '--config.total_steps=90', '--config.checkpoint_every=30',
-           '--config.eval_every=90', '--config.eval_episodes=1',
+           '--config.total_steps=900', '--config.checkpoint_every=300',
+           '--config.eval_every=900', '--config.eval_episodes=1',
            '--config.agent.learning_starts=20', '--config.agent.batch_size=16',
            '--config.agent.hidden_sizes=(32, 32)', '--config.agent.finetune.enabled=True',
            '--config.agent.finetune.learning_starts=64',
@@ -131,14 +132,14 @@ def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_pa
   assert train(reference).wait(timeout=300) == 0
   process = train(killed)
   deadline = time.time() + 300
-  while not (killed / experiment.CHECKPOINT).exists() and time.time() < deadline:
+  while not (killed / run_folder.CHECKPOINT).exists() and time.time() < deadline:
     time.sleep(0.02)
   process.send_signal(signal.SIGKILL)
   process.wait(timeout=60)
-  assert not (killed / experiment.RESULT).exists(), 'the run finished before the kill'
+  assert not (killed / run_folder.RESULT).exists(), 'the run finished before the kill'
   assert train(killed, '--resume').wait(timeout=300) == 0
-  whole = checkpoint.load(reference / experiment.CHECKPOINT)['state']
-  split = checkpoint.load(killed / experiment.CHECKPOINT)['state']
+  whole = checkpoint.load(reference / run_folder.CHECKPOINT)['state']
+  split = checkpoint.load(killed / run_folder.CHECKPOINT)['state']
   for key, value in whole['q'].items():
     assert torch.equal(split['q'][key], value), key
   for name, state in whole['options'].items():
@@ -148,29 +149,59 @@ def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_pa
         assert torch.equal(split['options'][name][part][key], value), (name, part, key)
 
 
-def test_evaluation_neither_explores_nor_learns_with_the_shared_options():
-  config = _finetune_config(10)
-  env = factory.make_environment(config, 0, training=True)
-  eval_env = factory.make_environment(config, 1, options=env.options)
-  assert eval_env.options == env.options
-  ts = eval_env.reset()
+def test_the_option_layer_only_simulates_and_the_agent_learns():
+  config = _finetune_config(100)
+  env = factory.make_environment(config, 0, explore=True)
+  eval_env = factory.make_environment(config, 1)
+  agent = factory.make_agent(config, env, 0, also_acting_in=(eval_env,))
+  # Built on its own, the evaluation environment acts with the same weights.
+  assert all(a is not b for a, b in zip(eval_env.options, env.options))
+  for option in eval_env.options:
+    assert option.actor is agent.learners[option.name].actor
+  eval_env.reset()
   first = [eval_env.step(0).reward for _ in range(3)]
-  assert all(o.learner.steps == 0 for o in env.options)
-  twin = factory.make_environment(config, 1, options=env.options)
+  twin = factory.make_environment(config, 1)
+  agent.attach(twin.options)
   twin.reset()
   assert [twin.step(0).reward for _ in range(3)] == first     # deterministic
-  env.reset()
-  env.step(0)
-  assert env.options[0].learner.steps == 10
-  del ts
+  timestep = env.reset()
+  next_timestep = env.step(0)
+  # A meta step ran 10 env steps and trained nothing ...
+  assert len(env.last_transitions) == 10
+  assert all(index == 0 for index, _ in env.last_transitions)
+  assert all(learner.steps == 0 for learner in agent.learners.values())
+  # ... until the agent observes them and updates.
+  agent.observe(Transition(timestep.observation, 0, next_timestep.reward,
+                           next_timestep.discount, next_timestep.observation, False,
+                           env.last_transitions))
+  agent.update()
+  assert agent.learners['run'].steps == 10
+  assert agent.learners['jump_high'].steps == 0
 
 
 def test_a_finetuned_checkpoint_does_not_load_into_frozen_options(tmp_path):
-  experiment.run_experiment(_finetune_config(30), tmp_path / 'a')
-  config = _finetune_config(30)
+  loop.run_experiment(_finetune_config(300), tmp_path / 'a')
+  config = _finetune_config(300)
   config.agent.finetune.enabled = False
   env = factory.make_environment(config, 0)
   agent = factory.make_agent(config, env, 0)
   state = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']
   with pytest.raises(ValueError, match='fine-tuned options'):
     agent.load_state_dict(state)
+
+
+def test_steps_are_env_steps_when_k_does_not_divide_n(tmp_path):
+  config = tiny_config('obstacles', 'dqn_meta', steps=200)
+  config.agent.update(learning_starts=10, batch_size=8, hidden_sizes=(16, 16),
+                      interrupt_every=3)
+  summary = loop.run_experiment(config, tmp_path / 'k3')
+  with open(tmp_path / 'k3' / run_folder.EPISODES_CSV) as f:
+    rows = list(csv.DictReader(f))
+  # Two episodes of 100 env steps (5 s at 0.05 s), whatever the meta steps.
+  assert [int(r['step']) for r in rows] == [100, 200]
+  assert [int(r['length']) for r in rows] == [100, 100]
+  meta_steps = [int(r['meta_steps']) for r in rows]
+  assert all(34 <= m <= 100 for m in meta_steps)    # 3, 3, 3, 1 ... env steps each
+  assert summary['steps'] == 200 and summary['meta_steps'] == sum(meta_steps)
+  with open(tmp_path / 'k3' / run_folder.EVAL_CSV) as f:
+    assert [int(r['step']) for r in csv.DictReader(f)] == [200]

@@ -13,8 +13,9 @@ import hier_composer
 from agents import checkpoint
 from agents.options import Option
 from agents.options import OptionEnvironment
-from launch import evaluation
-from launch import experiment
+from launch import rollouts
+from launch import loop
+from launch import run_folder
 from agents.dqn import DQN
 from launch.configs import dqn as dqn_config
 from tests.conftest import tiny_config
@@ -76,7 +77,7 @@ def test_option_discount_weights_later_rewards(tiny_ddpg_run):
 
 def test_incompatible_and_missing_checkpoints_fail_at_construction(tmp_path, tiny_ddpg_run):
   course_run = tmp_path / 'course'
-  experiment.run_experiment(tiny_config('obstacles', steps=100), course_run)
+  loop.run_experiment(tiny_config('obstacles', steps=100), course_run)
   flat = hier_composer.load('run', random_state=0)
   with pytest.raises(checkpoint.CheckpointError,
                      match="reads observation 'obstacle_distance' of shape \\[1\\]; the "
@@ -99,14 +100,14 @@ def test_option_inference_does_not_track_gradients(tiny_ddpg_run):
   option = _options(tiny_ddpg_run, env, 1)[0]
   action = option.act(env.reset().observation)
   assert action.shape == (6,) and action.dtype == np.float32
-  assert not any(p.requires_grad for p in option.policy.parameters())
+  assert not any(p.requires_grad for p in option.actor.parameters())
 
 
 @functools.lru_cache(maxsize=None)
 def _tiny_policy_dir():
   """pytest fixtures do not reach unittest classes: one tiny run, made once."""
   workdir = tempfile.mkdtemp(prefix='hier_composer_option_')
-  experiment.run_experiment(tiny_config(steps=100), workdir)
+  loop.run_experiment(tiny_config(steps=100), workdir)
   return workdir
 
 
@@ -151,15 +152,15 @@ def test_episode_metrics_report_option_usage_switches_and_flips_at_switches(tiny
       low_level.physics.data.qpos[1:3] = 1.0, 0.0   # upright again
     low_level.physics.forward()
 
-  meta.on_low_level_step = turn_over
+  meta.add_step_observer(turn_over)
   meta.reset()
   for action in (0, 0, 1, 1, 1):
     meta.step(action)
-  metrics = evaluation.episode_metrics(meta)
+  metrics = rollouts.episode_metrics(meta)
   assert metrics['usage/o0'] == pytest.approx(0.4)
   assert metrics['usage/o1'] == pytest.approx(0.6)
   assert metrics['switch_fraction'] == pytest.approx(1 / 5)
   assert metrics['flips'] == 2 and metrics['flips_at_switch'] == 1
   assert 'blocks_cleared' in metrics   # the task's own metrics come along
   meta.reset()
-  assert evaluation.episode_metrics(meta)['switch_fraction'] == 0.0
+  assert rollouts.episode_metrics(meta)['switch_fraction'] == 0.0

@@ -13,22 +13,40 @@ def test_every_task_loads_and_is_listed():
 
 @pytest.mark.parametrize('call,message', [
     (lambda: hier_composer.load('fly'), r"unknown task 'fly': expected one of \['run'"),
-    (lambda: hier_composer.load('run', layout='train'), r"unknown argument\(s\) \['layout'\]"),
-    (lambda: hier_composer.load('obstacles', layout='upside'), r"unknown layout 'upside'"),
+    (lambda: hier_composer.load('run', layout='train'), r"run.layout: unknown setting"),
+    (lambda: hier_composer.load('obstacles', layout='upside'),
+     r"obstacles.layout='upside': expected one of \['train', 'shifted', 'random'\]"),
     (lambda: hier_composer.load('obstacles', spacing=(9, 3)), r'spacing=\(9, 3\)'),
-    (lambda: hier_composer.load('obstacles', num_blocks=2.5), r'num_blocks=2.5'),
+    (lambda: hier_composer.load('obstacles', spacing=-1.0), r'spacing=-1.0: expected a number in \[0'),
+    (lambda: hier_composer.load('obstacles', block_height=(0.5, 2.0)),
+     r'block_height=\(0.5, 2.0\): .*<= 1'),
+    (lambda: hier_composer.load('obstacles', num_blocks=2.5), r'num_blocks=2.5: expected an integer'),
     (lambda: hier_composer.load('obstacles', shift=-1.0, layout='shifted'), r'shift=-1.0'),
     (lambda: hier_composer.load('obstacles', near_block_distance=-1.0),
-     r'near_block_distance=-1.0: expected a number >= 0'),
+     r'near_block_distance=-1.0: expected a finite number >= 0'),
     (lambda: hier_composer.load('obstacles', stuck_window=0.0),
-     r'stuck_window=0.0: expected a positive number'),
-    (lambda: hier_composer.load('run', reward_weights={'speed': 1}), r"unknown reward weight\(s\) \['speed'\]"),
+     r'stuck_window=0.0: expected a finite number > 0'),
+    (lambda: hier_composer.load('run', reward_weights={'speed': 1}),
+     r"run.reward_weights.speed: unknown setting"),
+    (lambda: hier_composer.load('run', reward_weights={'control': float('nan')}),
+     r'run.reward_weights.control=nan: expected a finite number'),
+    (lambda: hier_composer.load('run', reset_noise_scale=-0.1), r'reset_noise_scale=-0.1'),
+    (lambda: hier_composer.load('run', time_limit='50'), r"time_limit='50': expected a finite number > 0"),
+    (lambda: hier_composer.load('run', random_state='abc'),
+     r"random_state='abc': expected None, an integer >= 0 or a numpy RandomState"),
     (lambda: hier_composer.load('run', control_timestep=0.0), r'control_timestep=0.0'),
     (lambda: hier_composer.load('run', control_timestep=0.015), r'divisible|multiple|control_timestep'),
 ])
 def test_bad_arguments_raise_clear_errors(call, message):
-  with pytest.raises(ValueError, match=message):
+  with pytest.raises(hier_composer.ConfigError, match=message) as raised:
     call()
+  assert '\n' not in str(raised.value)
+
+
+def test_every_setting_has_a_rule():
+  for name, defaults in hier_composer.TASK_DEFAULTS.items():
+    assert set(defaults) == set(hier_composer.TASK_RULES[name]), name
+    hier_composer.check_settings(name, defaults)   # the defaults pass their own rules
 
 
 def test_defaults_are_gym_timing():

@@ -84,11 +84,39 @@ def test_tiny_sweep_completes_survives_a_kill_and_skips_finished_runs(tmp_path):
 def test_a_failing_run_is_reported_and_the_others_finish(tmp_path):
   pytest.importorskip('ray')
   path = tmp_path / 'failing.py'
+  # A valid config whose run fails once built: the task offers no such
+  # observation entry.
   path.write_text(open(SMOKE).read().replace(
-      "grid={'seed': [0, 1]}", "grid={'seed': [0], 'agent': {'exploration': ['param', 'boltzmann']}}"))
+      "grid={'seed': [0, 1]}",
+      "grid={'seed': [0], 'agent': {'observation_keys': [None, ('walker/nope',)]}}"))
   sweep_dir = tmp_path / 'failing'
   process = _sweep(path, sweep_dir)
   _, err = process.communicate(timeout=300)
   assert process.returncode != 0
-  assert "1 run(s) failed: ['exploration=boltzmann-seed=0']" in err
-  assert (sweep_dir / 'exploration=param-seed=0' / 'result.json').exists()
+  assert "1 run(s) failed: ['observation_keys=walker_nope-seed=0']" in err, err
+  assert (sweep_dir / 'observation_keys=None-seed=0' / 'result.json').exists()
+
+
+def test_a_sweep_with_a_bad_config_fails_before_any_run_starts(tmp_path):
+  path = tmp_path / 'bad.py'
+  path.write_text(open(SMOKE).read().replace(
+      "grid={'seed': [0, 1]}", "grid={'seed': [0], 'agent': {'exploration': ['param', 'boltzmann']}}"))
+  process = _sweep(path, tmp_path / 'bad')
+  _, err = process.communicate(timeout=120)
+  assert process.returncode != 0
+  assert err.strip().splitlines()[-1] == (
+      "error: config.agent.exploration='boltzmann': expected one of ['param', 'gaussian', 'ou']")
+  assert not (tmp_path / 'bad').exists()
+
+
+@pytest.mark.parametrize('name', ['table1', 'finetune', 'finetune_long', 'interrupt',
+                                  'interrupt_random'])
+def test_the_shipped_sweeps_keep_the_budgets_of_their_archived_runs(name):
+  # Env steps now, as the archived runs read after docs/runs/to_env_steps.py.
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', f'{name}.py'))
+  for run_name, assignment in sweep.expand(spec):
+    config = sweep.build_config(spec, assignment)
+    with open(os.path.join(ROOT, 'docs', 'runs', name, run_name, 'config.json')) as f:
+      archived = json.load(f)
+    for key in ('total_steps', 'eval_every', 'checkpoint_every'):
+      assert config[key] == archived[key], (run_name, key)

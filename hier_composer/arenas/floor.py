@@ -45,7 +45,3 @@ class Floor(composer.Arena):
     self._ground = self._mjcf_root.worldbody.add(
         'geom', name='ground', type='plane', conaffinity=1, pos=pos,
         size=size, material=material)
-
-  @property
-  def ground_geoms(self):
-    return (self._ground,)

@@ -1,4 +1,5 @@
-"""Flat-ground locomotion: one task class, the reward's weights are data.
+"""Locomotion: the cheetah on an arena, scored by the shaped reward, whose
+weights are data; the base of every task of the project.
 
 Every task of the project scores a control step with the report's shaped
 reward
@@ -70,10 +71,6 @@ class Locomotion(composer.Task):
   @property
   def arena(self):
     return self._arena
-
-  @property
-  def reward_weights(self):
-    return self._weights
 
   def initialize_episode(self, physics, random_state):
     # Gym's HalfCheetah start: the zero pose, jittered.

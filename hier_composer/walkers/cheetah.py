@@ -105,16 +105,8 @@ class Cheetah(composer.Entity):
     return self.root_joints + self.leg_joints
 
   @composer.cached_property
-  def torso_geom(self):
-    return self._mjcf_root.find('geom', 'torso')
-
-  @composer.cached_property
   def body_geoms(self):
     return tuple(self._mjcf_root.find_all('geom'))
-
-  @composer.cached_property
-  def side_camera(self):
-    return self._mjcf_root.find('camera', 'side')
 
   def after_compile(self, physics, random_state):
     # Plain indices into mjData: `physics.bind` on every step costs more

@@ -3,6 +3,8 @@
 import ml_collections
 from ml_collections import config_dict
 
+from hier_composer import validation as v
+
 
 def get_config():
   return ml_collections.ConfigDict(dict(
@@ -19,6 +21,28 @@ def get_config():
       log_std_bounds=(-5.0, 1.0),
       observation_keys=config_dict.placeholder(tuple),  # None: every key
   ))
+
+
+RULES = dict(
+    name=v.one_of('a2c'),
+    hidden_sizes=v.LAYER_SIZES,
+    layer_norm=v.BOOLEAN,
+    lr=v.POSITIVE,
+    gamma=v.UNIT_INTERVAL,
+    gae_lambda=v.UNIT_INTERVAL,
+    n_steps=v.POSITIVE_INT,
+    vf_coef=v.NONNEGATIVE,
+    ent_coef=v.NONNEGATIVE,
+    max_grad_norm=v.POSITIVE,
+    log_std_bounds=v.Rule('a (low, high) pair of finite numbers with low < high',
+                          lambda x: len(x) == 2 and all(v.FINITE.accepts(y) for y in x)
+                          and x[0] < x[1]),
+    observation_keys=v.optional(v.STRINGS),
+)
+
+
+def check(config, prefix='config.agent'):
+  del config, prefix  # every constraint is one key's
 
 
 def experiment_overrides():

@@ -3,6 +3,10 @@
 import ml_collections
 from ml_collections import config_dict
 
+from agents.ddpg import EXPLORATION
+from hier_composer import validation as v
+from launch import configs
+
 
 def get_config():
   return ml_collections.ConfigDict(dict(
@@ -18,6 +22,11 @@ def get_config():
       random_steps=5_000,        # uniform random actions before the policy acts
       learning_starts=5_000,
       updates_per_step=1,
+      # TD3's switches (Fujimoto et al. 2018); off: the report's DDPG.
+      twin_critics=False,        # clipped double-Q
+      target_noise=0.0,          # target policy smoothing, stddev in half action ranges
+      target_noise_clip=0.5,
+      policy_delay=1,            # critic updates per actor and target update
       exploration='param',       # 'param' | 'gaussian' | 'ou'
       action_noise_stddev=0.1,   # gaussian / ou, in units of half the action range
       param_noise_initial_stddev=0.2,
@@ -26,6 +35,38 @@ def get_config():
       param_noise_adapt_every=50,
       observation_keys=config_dict.placeholder(tuple),  # None: every key
   ))
+
+
+RULES = dict(
+    name=v.one_of('ddpg'),
+    hidden_sizes=v.LAYER_SIZES,
+    layer_norm=v.BOOLEAN,
+    actor_lr=v.POSITIVE,
+    critic_lr=v.POSITIVE,
+    gamma=v.UNIT_INTERVAL,
+    tau=v.UNIT_INTERVAL,
+    batch_size=v.POSITIVE_INT,
+    replay_capacity=v.POSITIVE_INT,
+    random_steps=v.NONNEGATIVE_INT,
+    learning_starts=v.NONNEGATIVE_INT,
+    updates_per_step=v.POSITIVE_INT,
+    twin_critics=v.BOOLEAN,
+    target_noise=v.NONNEGATIVE,
+    target_noise_clip=v.NONNEGATIVE,
+    policy_delay=v.POSITIVE_INT,
+    exploration=v.one_of(*EXPLORATION),
+    action_noise_stddev=v.NONNEGATIVE,
+    param_noise_initial_stddev=v.POSITIVE,
+    param_noise_target_stddev=v.POSITIVE,
+    param_noise_adaptation=v.Rule('a finite number > 1', lambda x: v.POSITIVE.accepts(x) and x > 1),
+    param_noise_adapt_every=v.POSITIVE_INT,
+    observation_keys=v.optional(v.STRINGS),
+)
+
+
+def check(config, prefix='config.agent'):
+  """What one key's rule cannot say."""
+  configs.check_batch_fits(config, prefix)
 
 
 def experiment_overrides():

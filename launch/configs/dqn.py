@@ -3,6 +3,9 @@
 import ml_collections
 from ml_collections import config_dict
 
+from hier_composer import validation as v
+from launch import configs
+
 
 def get_config():
   return ml_collections.ConfigDict(dict(
@@ -24,6 +27,32 @@ def get_config():
       epsilon_decay_steps=20_000,
       observation_keys=config_dict.placeholder(tuple),  # None: every key
   ))
+
+
+RULES = dict(
+    name=v.one_of('dqn'),
+    hidden_sizes=v.LAYER_SIZES,
+    layer_norm=v.BOOLEAN,
+    lr=v.POSITIVE,
+    gamma=v.UNIT_INTERVAL,
+    batch_size=v.POSITIVE_INT,
+    replay_capacity=v.POSITIVE_INT,
+    learning_starts=v.NONNEGATIVE_INT,
+    train_every=v.POSITIVE_INT,
+    double_q=v.BOOLEAN,
+    tau=v.Rule('a number in (0, 1]', lambda x: v.UNIT_INTERVAL.accepts(x) and x > 0),
+    target_update_every=v.POSITIVE_INT,
+    max_grad_norm=v.NONNEGATIVE,
+    epsilon_start=v.UNIT_INTERVAL,
+    epsilon_end=v.UNIT_INTERVAL,
+    epsilon_decay_steps=v.POSITIVE_INT,
+    observation_keys=v.optional(v.STRINGS),
+)
+
+
+def check(config, prefix='config.agent'):
+  """What one key's rule cannot say."""
+  configs.check_batch_fits(config, prefix)
 
 
 def experiment_overrides():

@@ -1,13 +1,19 @@
 """The meta-controller: DQN over the shipped locomotion primitives.
 
-Each action runs one option (a frozen low-level policy) for
-`steps_per_option` control steps; `total_steps` counts meta steps (one
-meta step = 10 env steps by default). Relative checkpoint paths are taken
-from the repository root when they do not exist from the working directory.
+Each meta action runs one option (a low-level policy) for `steps_per_option`
+env steps. The experiment's step counts (`total_steps`, `eval_every`, ...)
+are env steps, as for every agent; the DQN's own counters
+(`learning_starts`, `epsilon_decay_steps`, `target_update_every`, replay
+sizes) count its own transitions, meta steps. Relative checkpoint paths are
+taken from the repository root when they do not exist from the working
+directory.
 """
 
 import ml_collections
 
+from hier_composer import validation as v
+from launch import configs
+from launch.configs import ddpg
 from launch.configs import dqn
 
 
@@ -19,10 +25,10 @@ def get_config():
       lr=5e-4,
       gamma=0.99,                 # per meta step (0.5 s of simulated time)
       batch_size=128,
-      replay_capacity=100_000,
-      learning_starts=500,
-      target_update_every=250,
-      epsilon_decay_steps=5_000,
+      replay_capacity=100_000,    # meta steps
+      learning_starts=500,        # meta steps
+      target_update_every=250,    # updates
+      epsilon_decay_steps=5_000,  # meta steps
   ))
   # One option per checkpoint, named by its file name; meta action i runs
   # option i.
@@ -35,7 +41,8 @@ def get_config():
   config.interrupt_every = 0
   # Fine-tuning the options while the meta-controller learns: each option's
   # DDPG learner (warm-started from its checkpoint) trains on the low-level
-  # transitions of the steps it runs, with the course's reward.
+  # transitions of the steps it ran, with the course's reward; the
+  # meta-controller's update hands them over (agents/meta.py).
   config.finetune = ml_collections.ConfigDict(dict(
       enabled=False,
       actor_lr=1e-4,
@@ -51,6 +58,37 @@ def get_config():
   return config
 
 
+RULES = dict(
+    dqn.RULES,
+    name=v.one_of('dqn_meta'),
+    option_paths=v.STRINGS,
+    steps_per_option=v.POSITIVE_INT,
+    option_discount=v.UNIT_INTERVAL,
+    interrupt_every=v.NONNEGATIVE_INT,
+    finetune=dict(
+        enabled=v.BOOLEAN,
+        actor_lr=ddpg.RULES['actor_lr'],
+        critic_lr=ddpg.RULES['critic_lr'],
+        batch_size=v.POSITIVE_INT,
+        replay_capacity=v.POSITIVE_INT,
+        learning_starts=v.NONNEGATIVE_INT,
+        critic_warmup=v.NONNEGATIVE_INT,
+        explore=v.BOOLEAN,
+    ),
+)
+
+
+def check(config, prefix='config.agent'):
+  """What one key's rule cannot say."""
+  dqn.check(config, prefix)
+  if config.interrupt_every >= config.steps_per_option:
+    raise v.ConfigError(
+        f'{prefix}.interrupt_every={config.interrupt_every}: expected 0 (off) or '
+        f'1..{config.steps_per_option - 1} (below steps_per_option)')
+  configs.check_batch_fits(config.finetune, f'{prefix}.finetune')
+
+
 def experiment_overrides():
-  return dict(total_steps=20_000, eval_every=2_000, eval_episodes=5,
-              checkpoint_every=2_000, log_every=1_000)
+  # 200k env steps: 20k meta steps of 10 env steps.
+  return dict(total_steps=200_000, eval_every=20_000, eval_episodes=5,
+              checkpoint_every=20_000, log_every=10_000)

@@ -1,25 +1,62 @@
-"""The experiment config: task x agent, plus the loop's own settings."""
+"""The experiment config: task x agent, plus the loop's own settings.
 
-import importlib
+`validate(config)` checks the whole config, nested keys included, against
+the rules declared beside each default (launch/configs/<agent>.py,
+`hier_composer.TASK_RULES`, `RULES` below) and raises a one-line
+`ConfigError` naming the first bad key. Step counts are env steps for
+every agent.
+"""
 
 import ml_collections
 
+import hier_composer
+from hier_composer import validation as v
+from hier_composer.validation import ConfigError
+from launch import factory
 from launch.configs import tasks
 
-AGENT_CONFIGS = ('ddpg', 'dqn', 'a2c', 'dqn_meta')
+MATMUL_PRECISIONS = ('highest', 'high', 'medium')
+# The seeds of evaluations outside training, named once: launch/evaluate.py
+# and the sweeps' evaluations on other layouts, and the export's card.
+EVALUATION_SEED = 12345
+CARD_EVALUATION_SEED = 54321
+
+RULES = dict(
+    seed=v.NONNEGATIVE_INT,
+    total_steps=v.POSITIVE_INT,
+    eval_every=v.POSITIVE_INT,
+    eval_episodes=v.POSITIVE_INT,
+    eval_seed_offset=v.POSITIVE_INT,
+    checkpoint_every=v.POSITIVE_INT,
+    log_every=v.POSITIVE_INT,
+    torch_threads=v.POSITIVE_INT,
+    matmul_precision=v.one_of(*MATMUL_PRECISIONS),
+)
+
+
+def agent_names():
+  return tuple(factory.AGENTS)
+
+
+def _agent_module(agent_name):
+  if agent_name not in factory.AGENTS:
+    raise ConfigError(f'unknown agent {agent_name!r}: expected one of {list(factory.AGENTS)}')
+  return factory.AGENTS[agent_name].config
 
 
 def get_config(task_name='run', agent_name='ddpg'):
-  if agent_name not in AGENT_CONFIGS:
-    raise ValueError(f'unknown agent {agent_name!r}: expected one of {list(AGENT_CONFIGS)}')
-  agent_module = importlib.import_module(f'launch.configs.{agent_name}')
+  agent_module = _agent_module(agent_name)
   config = ml_collections.ConfigDict(dict(
       task=tasks.get_config(task_name),
       agent=agent_module.get_config(),
       seed=0,
+      # Env steps, for every agent (a meta step of the option layer counts
+      # the env steps it ran).
       total_steps=100_000,
       eval_every=10_000,
       eval_episodes=5,
+      # The evaluation environment's seed is the run's seed plus this.
+      eval_seed_offset=1_000_003,
       checkpoint_every=10_000,
       log_every=5_000,
       torch_threads=1,
@@ -31,6 +68,24 @@ def get_config(task_name='run', agent_name='ddpg'):
   ))
   config.update(agent_module.experiment_overrides())
   return config
+
+
+def validate(config):
+  """Raises `ConfigError` naming the first bad setting; returns nothing."""
+  for part in ('task', 'agent'):
+    if part not in config or 'name' not in config[part]:
+      raise ConfigError(f'config.{part}.name: missing')
+  agent_module = _agent_module(config.agent.name)
+  task_settings = tasks.load_kwargs(config.task)
+  hier_composer.check_settings(config.task.name, task_settings, prefix='config.task')
+  rules = dict(RULES, task=dict(hier_composer.TASK_RULES[config.task.name],
+                                name=v.STRING),
+               agent=agent_module.RULES)
+  v.check(config, rules, 'config')
+  for key in RULES:
+    if key not in config:
+      raise ConfigError(f'config.{key}: missing')
+  agent_module.check(config.agent)
 
 
 def from_saved(saved):

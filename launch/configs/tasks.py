@@ -4,12 +4,13 @@ every task setting, including the jump reward weights)."""
 import ml_collections
 
 import hier_composer
+from hier_composer.validation import ConfigError
 
 
 def get_config(task_name):
   if task_name not in hier_composer.TASK_DEFAULTS:
-    raise ValueError(f'unknown task {task_name!r}: expected one of '
-                     f'{list(hier_composer.ALL_TASKS)}')
+    raise ConfigError(f'unknown task {task_name!r}: expected one of '
+                      f'{list(hier_composer.ALL_TASKS)}')
   return ml_collections.ConfigDict(
       dict(name=task_name, **hier_composer.TASK_DEFAULTS[task_name]))
 

@@ -1,9 +1,9 @@
 """Fine-tuning the primitives while the meta-controller learns (issue 5,
-variant b): 5 seeds on the training course, 10k meta steps (100k env steps,
-half the frozen runs' budget), evaluated like Table 1."""
+variant b): 5 seeds on the training course, 100k env steps (10k meta
+steps, half the frozen runs' budget), evaluated like Table 1."""
 
 from launch.sweeps import meta_variant
 
 
 def get_sweep():
-  return meta_variant(10_000, {'finetune': {'enabled': True}}, eval_every=2_000)
+  return meta_variant(100_000, {'finetune': {'enabled': True}}, eval_every=20_000)

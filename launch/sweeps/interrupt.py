@@ -1,9 +1,9 @@
 """Interruptible options (issue 5, variant a): the meta-controller decides
-every 5 env steps instead of 10; 5 seeds on the training course, 40k meta
-steps (200k env steps, the frozen runs' budget), evaluated like Table 1."""
+every 5 env steps instead of 10; 5 seeds on the training course, 200k env
+steps (40k meta steps, the frozen runs' budget), evaluated like Table 1."""
 
 from launch.sweeps import meta_variant
 
 
 def get_sweep():
-  return meta_variant(40_000, {'interrupt_every': 5}, eval_every=4_000)
+  return meta_variant(200_000, {'interrupt_every': 5}, eval_every=20_000)

@@ -1,0 +1,65 @@
+"""What the command-line entry points share: reading --task/--agent before
+flags are parsed, unknown --config keys and bad input as one-line errors.
+
+Bad input (a `ConfigError`, a `CheckpointError`, a `RunFolderError`) exits
+non-zero with one line naming it; every other exception, a bug included,
+keeps its traceback.
+"""
+
+import contextlib
+import os
+import sys
+
+from agents.checkpoint import CheckpointError
+from hier_composer.validation import ConfigError
+from launch.run_folder import RunFolderError
+
+USER_ERRORS = (ConfigError, CheckpointError, RunFolderError)
+
+
+def peek(name, default):
+  """The value of --name in sys.argv, before absl parses it."""
+  for i, arg in enumerate(sys.argv):
+    if arg.startswith(f'--{name}='):
+      return arg.split('=', 1)[1]
+    if arg == f'--{name}' and i + 1 < len(sys.argv):
+      return sys.argv[i + 1]
+  return default
+
+
+def check_override_keys(config):
+  """config_flags raises a traceback on an unknown key; say it in one line."""
+  for arg in sys.argv[1:]:
+    if not arg.startswith('--config.'):
+      continue
+    path = arg[len('--config.'):].split('=', 1)[0].split('.')
+    node = config
+    for depth, key in enumerate(path):
+      if not hasattr(node, 'keys') or key not in node:
+        where = '.'.join(['config'] + path[:depth])
+        choices = sorted(node.keys()) if hasattr(node, 'keys') else []
+        sys.exit(f"error: unknown config key --config.{'.'.join(path)}: {where} "
+                 f'has {choices}')
+      node = node[key]
+
+
+def check_writable(flag, path):
+  """Raises ConfigError unless `path` can be created (its folder exists or
+  can be made, and is writable)."""
+  folder = os.path.dirname(os.path.abspath(path))
+  existing = folder
+  while not os.path.exists(existing):
+    existing = os.path.dirname(existing)
+  if os.path.isdir(path):
+    raise ConfigError(f'{flag}={path}: is a folder, expected a file name')
+  if not os.path.isdir(existing) or not os.access(existing, os.W_OK):
+    raise ConfigError(f'{flag}={path}: cannot write into {existing}')
+
+
+@contextlib.contextmanager
+def one_line_errors():
+  """Bad input exits with `error: <message>`; anything else propagates."""
+  try:
+    yield
+  except USER_ERRORS as e:
+    sys.exit(f'error: {e}')

@@ -1,0 +1,141 @@
+"""Deterministic-policy rollouts and their episode metrics, and loading a
+checkpoint with its environment: shared by training (launch/loop.py),
+launch/evaluate.py, the export of primitives and the sweeps."""
+
+import json
+import os
+
+import numpy as np
+
+from agents import checkpoint
+from agents.observations import describe_environment
+from agents.options import OptionEnvironment
+from hier_composer import render
+from hier_composer.environment import Environment
+from launch import factory
+from launch.configs import experiment as experiment_config
+from launch.configs import tasks
+
+
+def episode_metrics(env):
+  """The episode's metrics: the task's (and the option layer's usage
+  figures under it) for this project's environments, none for others."""
+  if isinstance(env, (Environment, OptionEnvironment)):
+    return env.episode_metrics()
+  return {}
+
+
+def evaluate(env, agent, episodes, on_step=None):
+  """Runs `episodes` episodes with explore=False; returns per-episode data.
+
+  `on_step(env, episode, t)`, if given, runs after the reset (t=0) and after
+  every step (rendering uses it).
+  """
+  if episodes < 1:
+    raise ValueError(f'episodes={episodes}: expected >= 1')
+  returns, lengths, metrics = [], [], []
+  for episode in range(episodes):
+    timestep = env.reset()
+    total, length = 0.0, 0
+    if on_step:
+      on_step(env, episode, 0)
+    while not timestep.last():
+      timestep = env.step(agent.select_action(timestep.observation, explore=False))
+      total += timestep.reward
+      length += 1
+      if on_step:
+        on_step(env, episode, length)
+    returns.append(total)
+    lengths.append(length)
+    metrics.append(episode_metrics(env))
+  return {'returns': returns, 'lengths': lengths, 'metrics': metrics}
+
+
+def summarize(result):
+  """Mean/std of the return and mean of each numeric metric."""
+  returns = np.asarray(result['returns'], dtype=float)
+  summary = {'episodes': len(returns), 'return_mean': float(returns.mean()),
+             'return_std': float(returns.std())}
+  for key in result['metrics'][0]:
+    values = np.asarray([m[key] for m in result['metrics']], dtype=float)
+    summary[f'{key}_mean'] = float(values.mean())
+    summary[f'{key}_std'] = float(values.std())
+  return summary
+
+
+def load_config(path, task_name=None, task_overrides=None):
+  """The config saved in checkpoint `path`, on `task_name` (default: its
+  own) with `task_overrides` applied and checked: (payload, config)."""
+  payload = checkpoint.load(path)
+  config = experiment_config.from_saved(json.loads(payload['config']))
+  if task_name and task_name != config.task.name:
+    config.task = tasks.get_config(task_name)
+  task_overrides = dict(task_overrides or {})
+  for key, value in task_overrides.items():
+    if key not in config.task or key == 'name':
+      raise experiment_config.ConfigError(
+          f'config.task.{key}: task {config.task.name!r} has no such setting: expected '
+          f'some of {sorted(k for k in config.task if k != "name")}')
+    config.task[key] = value
+  # The agent reads the observation entries it was trained on, whatever else
+  # the (possibly other) task offers: a flat-ground policy runs the course.
+  config.agent.observation_keys = tuple(payload['env']['observation']['keys'])
+  experiment_config.validate(config)
+  return payload, config
+
+
+def load_agent(path, task_name=None, task_overrides=None, seed=0):
+  """Rebuilds the agent saved at `path` and its (possibly changed) environment."""
+  payload, config = load_config(path, task_name, task_overrides)
+  env = factory.make_environment(config, seed)
+  checkpoint.check_env(path, payload['env'],
+                       describe_environment(env, factory.observation_keys(config)))
+  agent = factory.make_agent(config, env, seed)
+  agent.load_state_dict(payload['state'])
+  return agent, env, config
+
+
+class FrameRecorder:
+  """Frames of the first episode at every `every`-th env step, up to
+  `seconds` of it, also under the option layer (whose own steps are many
+  env steps long)."""
+
+  def __init__(self, env, every=2, seconds=None):
+    self.frames = []
+    self.low_level = env.environment if isinstance(env, OptionEnvironment) else env
+    self._every = every
+    self._last_step = (float('inf') if seconds is None
+                       else seconds / self.low_level.control_timestep())
+    self._env_step = 0
+    self._recording = False
+    if self.low_level is not env:
+      env.add_step_observer(self._record)
+
+  def fps(self):
+    return max(1, int(round(1 / (self.low_level.control_timestep() * self._every))))
+
+  def _record(self, low_level_env):
+    if (self._recording and self._env_step % self._every == 0
+        and self._env_step <= self._last_step):
+      self.frames.append(render.course_frame(low_level_env))
+    self._env_step += 1
+
+  def on_step(self, env, episode, t):
+    """`evaluate`'s hook: the reset's frame, and each step's for a plain env."""
+    self._recording = episode == 0
+    if env is self.low_level or t == 0:
+      self._record(self.low_level)
+
+
+def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,
+                        gif=None, gif_every=2, gif_seconds=None):
+  """Evaluates checkpoint `path` for `episodes` episodes; with `gif`, writes
+  the first episode as an animation. Returns the summary with the returns."""
+  agent, env, config = load_agent(path, task_name, task_overrides, seed)
+  recorder = FrameRecorder(env, gif_every, gif_seconds) if gif else None
+  result = evaluate(env, agent, episodes, on_step=recorder.on_step if gif else None)
+  if gif:
+    render.save_animation(recorder.frames, gif, fps=recorder.fps())
+  return dict(summarize(result), checkpoint=os.fspath(path),
+              task=config.task.name, layout=config.task.get('layout'),
+              seed=seed, returns=result['returns'])

@@ -1,0 +1,128 @@
+"""The run folder: its files, its lock, and writes that are all atomic.
+
+A run folder holds one training run (launch/loop.py):
+
+    config.json      the run's config
+    command.txt      every command line that started or resumed it, one a line
+    checkpoint.pt    the latest checkpoint (agents/checkpoint.py)
+    episodes.csv     one row per training episode
+    eval.csv         one row per evaluation during training
+    result.json      the final evaluation, once the run is complete
+    tensorboard/     the same curves as TensorBoard events (if installed)
+    .lock            held by the process training in the folder
+
+Every file is replaced whole (written to a temporary file in the folder,
+fsync'ed, renamed over the old one), so a killed process leaves each file
+as it was before the write or after it, never half-written; a CSV row is
+added by rewriting its file. Temporary files left by a kill in the middle
+of a write are removed when a run starts or resumes.
+"""
+
+import csv
+import fcntl
+import glob
+import io
+import json
+import os
+import socket
+
+from agents import checkpoint
+
+CONFIG = 'config.json'
+COMMAND = 'command.txt'
+CHECKPOINT = 'checkpoint.pt'
+EPISODES_CSV = 'episodes.csv'
+EVAL_CSV = 'eval.csv'
+RESULT = 'result.json'
+TENSORBOARD = 'tensorboard'
+LOCK = '.lock'
+RUN_FILES = (CONFIG, COMMAND, CHECKPOINT, EPISODES_CSV, EVAL_CSV, RESULT, TENSORBOARD)
+
+
+class RunFolderError(ValueError):
+  """A run folder that cannot be used as asked (message: one line)."""
+
+
+def write_text(path, text):
+  checkpoint.write_atomically(path, text.encode())
+
+
+def write_json(path, data):
+  write_text(path, json.dumps(data, indent=2) + '\n')
+
+
+def append_line(path, line):
+  """Adds one line to a text file by replacing it whole."""
+  old = open(path).read() if os.path.exists(path) else ''
+  write_text(path, old + line.rstrip('\n') + '\n')
+
+
+def existing_run_files(workdir):
+  """The run files already in `workdir` (any of RUN_FILES)."""
+  return [name for name in RUN_FILES if os.path.exists(os.path.join(workdir, name))]
+
+
+def remove_partial_writes(workdir):
+  """Deletes the temporary files of writes a kill interrupted."""
+  for path in glob.glob(os.path.join(glob.escape(workdir), '*.tmp.*')):
+    os.remove(path)
+
+
+class Lock:
+  """An exclusive lock on a run folder for the life of one process (an
+  advisory `flock`, released by the kernel whatever way the process ends)."""
+
+  def __init__(self, workdir):
+    self.path = os.path.join(workdir, LOCK)
+    self._file = None
+
+  def __enter__(self):
+    self._file = open(self.path, 'a+')
+    try:
+      fcntl.flock(self._file, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+      self._file.seek(0)
+      holder = self._file.read().strip() or 'another process'
+      self._file.close()
+      raise RunFolderError(f'{os.path.dirname(self.path)} is in use by {holder}: '
+                           'wait for it to end or choose another --workdir') from None
+    self._file.seek(0)
+    self._file.truncate()
+    self._file.write(f'process {os.getpid()} on {socket.gethostname()}\n')
+    self._file.flush()
+    return self
+
+  def __exit__(self, *exc_info):
+    self._file.seek(0)
+    self._file.truncate()
+    fcntl.flock(self._file, fcntl.LOCK_UN)
+    self._file.close()
+
+
+class CsvLog:
+  """A CSV file of rows keyed by their first column, the env step."""
+
+  def __init__(self, path, columns):
+    self.path, self.columns = path, list(columns)
+
+  def write(self, row):
+    buffer = io.StringIO()
+    writer = csv.writer(buffer)
+    if not os.path.exists(self.path):
+      writer.writerow(self.columns)
+    writer.writerow([row.get(c, '') for c in self.columns])
+    old = open(self.path).read() if os.path.exists(self.path) else ''
+    write_text(self.path, old + buffer.getvalue())
+
+
+def truncate_csv(path, max_step):
+  """Drops the rows logged after env step `max_step` (those a resumed run
+  will log again); with max_step 0, every row."""
+  if not os.path.exists(path):
+    return
+  with open(path, newline='') as f:
+    rows = list(csv.reader(f))
+  kept = rows[:1] + [r for r in rows[1:] if int(r[0]) <= max_step]
+  buffer = io.StringIO()
+  csv.writer(buffer).writerows(kept)
+  write_text(path, buffer.getvalue())

@@ -1,0 +1,145 @@
+"""The run folder: lock, files of a killed run, resume only with the same
+config, leftover temporary files, the record of commands."""
+
+import csv
+import json
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+from agents import checkpoint
+from launch import loop
+from launch import run_folder
+from launch.configs.experiment import ConfigError
+from launch.run_folder import RunFolderError
+from tests.conftest import tiny_config
+from tests.test_experiment import _train
+
+
+def _config(total_steps):
+  """tiny_config with evaluations, checkpoints and logs every 100 steps and
+  a run length of its own."""
+  config = tiny_config(steps=100)
+  config.total_steps = total_steps
+  return config
+
+
+def _steps(path):
+  with open(path) as f:
+    return [int(r['step']) for r in csv.DictReader(f)]
+
+
+def test_a_second_run_on_a_held_workdir_exits_at_once_naming_the_holder(tmp_path):
+  workdir = tmp_path / 'run'
+  first = _train(workdir, '--config.total_steps=100000')
+  deadline = time.time() + 120
+  lock = workdir / run_folder.LOCK
+  while not (lock.exists() and lock.read_text().strip()) and time.time() < deadline:
+    time.sleep(0.05)
+  try:
+    second = _train(workdir, '--resume', '--config.total_steps=100000')
+    _, err = second.communicate(timeout=120)
+    assert second.returncode != 0
+    assert f'is in use by process {first.pid}' in err.strip().splitlines()[-1], err
+  finally:
+    first.kill()
+    first.wait()
+
+
+def test_files_of_a_run_killed_before_its_first_checkpoint_are_not_appended_to(tmp_path):
+  workdir = tmp_path / 'run'
+  workdir.mkdir()
+  # What a run killed after two episodes, before any checkpoint, leaves.
+  (workdir / run_folder.EPISODES_CSV).write_text(
+      'step,episode,return,length,steps_per_second,wall_time\r\n100,1,1.0,100,1,1\r\n'
+      '200,2,1.0,100,1,2\r\n')
+  with pytest.raises(RunFolderError, match=r'already holds a run \(episodes.csv\)'):
+    loop.run_experiment(tiny_config(), workdir)
+  loop.run_experiment(tiny_config(), workdir, resume=True)   # starts afresh
+  assert _steps(workdir / run_folder.EPISODES_CSV) == [100, 200, 300]
+
+
+def test_resume_cuts_the_csvs_back_to_the_checkpoint(tmp_path):
+  workdir = tmp_path / 'run'
+  config = tiny_config(steps=300)
+  config.checkpoint_every = 100
+  loop.run_experiment(config, workdir)
+  # As if killed after step 300's rows were written, before its checkpoint:
+  # the checkpoint is step 200's.
+  payload = checkpoint.load(workdir / run_folder.CHECKPOINT)
+  os.remove(workdir / run_folder.RESULT)
+  payload['progress']['step'] = 200
+  checkpoint.save(workdir / run_folder.CHECKPOINT, payload)
+  run_folder.truncate_csv(workdir / run_folder.EPISODES_CSV, 10**9)
+  loop.run_experiment(config, workdir, resume=True)
+  assert _steps(workdir / run_folder.EPISODES_CSV) == [100, 200, 300]
+
+
+@pytest.mark.parametrize('change,named', [
+    (dict(agent=dict(actor_lr=1e-4)), 'config.agent.actor_lr (saved 0.0003, now 0.0001)'),
+    (dict(task=dict(reward_weights=dict(height_squared=8.0))),
+     'config.task.reward_weights.height_squared'),
+    (dict(seed=4), 'config.seed'),
+])
+def test_resume_refuses_another_config_and_names_the_keys(tmp_path, change, named):
+  workdir = tmp_path / 'run'
+  loop.run_experiment(tiny_config(steps=100), workdir)
+  before = {n: (workdir / n).read_bytes() for n in os.listdir(workdir)}
+  config = _config(200)
+  for key, value in change.items():
+    if isinstance(value, dict):
+      for k, v in value.items():
+        if isinstance(v, dict):
+          config[key][k].update(v)
+        else:
+          config[key][k] = v
+    else:
+      config[key] = value
+  with pytest.raises(ConfigError, match='differs from the saved one') as raised:
+    loop.run_experiment(config, workdir, resume=True)
+  assert named in str(raised.value) and 'total_steps' not in str(raised.value).split(';')[0]
+  assert {n: (workdir / n).read_bytes() for n in os.listdir(workdir)} == before
+
+
+def test_resume_on_another_task_is_refused(tmp_path):
+  workdir = tmp_path / 'run'
+  assert _train(workdir, '--config.total_steps=100').wait(timeout=300) == 0
+  result = subprocess.run(
+      [sys.executable, os.path.join(os.path.dirname(os.path.dirname(__file__)),
+                                    'launch', 'train.py'),
+       '--task=jump_high', '--agent=ddpg', f'--workdir={workdir}', '--resume'],
+      capture_output=True, text=True, timeout=120)
+  assert result.returncode != 0
+  last = result.stderr.strip().splitlines()[-1]
+  assert last.startswith('error: --resume with a config that differs') and 'config.task' in last
+
+
+def test_a_finished_run_says_so_or_trains_on_with_a_larger_total(tmp_path):
+  workdir = tmp_path / 'run'
+  loop.run_experiment(_config(200), workdir)
+  again = loop.run_experiment(_config(200), workdir, resume=True)
+  assert again['already_finished'] and again['steps'] == 200
+  longer = loop.run_experiment(_config(400), workdir, resume=True)
+  assert not longer['already_finished'] and longer['steps'] == 400
+  assert _steps(workdir / run_folder.EPISODES_CSV) == [100, 200, 300, 400]
+  assert json.loads((workdir / run_folder.RESULT).read_text())['steps'] == 400
+  assert json.loads((workdir / run_folder.CONFIG).read_text())['total_steps'] == 400
+  with pytest.raises(ConfigError, match='total_steps=300: expected >= the saved 400'):
+    loop.run_experiment(_config(300), workdir, resume=True)
+
+
+def test_leftover_temporary_files_are_removed_and_commands_recorded(tmp_path):
+  workdir = tmp_path / 'run'
+  loop.run_experiment(tiny_config(steps=100), workdir, command='python launch/train.py a')
+  os.remove(workdir / run_folder.RESULT)
+  leftover = workdir / f'{run_folder.CHECKPOINT}.tmp.12345'
+  leftover.write_bytes(b'half a checkpoint')
+  loop.run_experiment(_config(200), workdir, resume=True,
+                      command='python launch/train.py a --resume')
+  assert not leftover.exists()
+  assert (workdir / run_folder.COMMAND).read_text().splitlines() == [
+      'python launch/train.py a', 'python launch/train.py a --resume']
+  assert not [n for n in os.listdir(workdir) if '.tmp' in n]
