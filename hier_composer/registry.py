@@ -14,6 +14,7 @@ import numpy as np
 
 from hier_composer.arenas.blocks import BlockCourse
 from hier_composer.arenas.floor import Floor
+from hier_composer.arenas.rough import RoughGround
 from hier_composer.environment import Environment
 from hier_composer.tasks.locomotion import Locomotion
 from hier_composer.tasks.locomotion import RewardWeights
@@ -62,6 +63,24 @@ TASK_DEFAULTS = {
         stuck_distance=0.5,
         near_block_distance=1.0,  # a flip this close to a block is "near" one
     ),
+    # Generic rough ground for pre-training skills (arenas/rough.py): low
+    # steps and bumps, a new ground every episode, the course's observation
+    # and metrics, the `run` reward (shaped rewards by override).
+    'rough': dict(
+        _COMMON,
+        layout='random',
+        train_layout_seed=0,
+        num_blocks=140,          # ~480 m: 9.5 m/s for 50 s
+        first_block=(1.0, 3.0),
+        spacing=(0.0, 4.0),      # 0: boxes touch, a step up or down
+        block_height=(0.05, 0.3),
+        block_length=(0.3, 2.5),
+        shift=1.0,
+        max_obstacle_distance=20.0,
+        stuck_window=2.0,
+        stuck_distance=0.5,
+        near_block_distance=1.0,
+    ),
 }
 
 ALL_TASKS = tuple(TASK_DEFAULTS)
@@ -74,27 +93,30 @@ _COMMON_RULES = dict(
     reward_weights={name: v.FINITE for name in _COMMON['reward_weights']},
 )
 
+_COURSE_RULES = dict(
+    _COMMON_RULES,
+    layout=v.one_of(*LAYOUTS),
+    train_layout_seed=v.NONNEGATIVE_INT,
+    num_blocks=v.NONNEGATIVE_INT,
+    first_block=v.NONNEGATIVE_RANGE,
+    spacing=v.NONNEGATIVE_RANGE,
+    block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
+    block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+    shift=v.NONNEGATIVE,
+    max_obstacle_distance=v.POSITIVE,
+    stuck_window=v.POSITIVE,
+    stuck_distance=v.NONNEGATIVE,
+    near_block_distance=v.NONNEGATIVE,
+)
+
 # What each setting accepts (hier_composer.validation); `load` checks every
 # keyword against these before building anything.
 TASK_RULES = {
     'run': _COMMON_RULES,
     'jump_high': _COMMON_RULES,
     'jump_far': _COMMON_RULES,
-    'obstacles': dict(
-        _COMMON_RULES,
-        layout=v.one_of(*LAYOUTS),
-        train_layout_seed=v.NONNEGATIVE_INT,
-        num_blocks=v.NONNEGATIVE_INT,
-        first_block=v.NONNEGATIVE_RANGE,
-        spacing=v.NONNEGATIVE_RANGE,
-        block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
-        block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
-        shift=v.NONNEGATIVE,
-        max_obstacle_distance=v.POSITIVE,
-        stuck_window=v.POSITIVE,
-        stuck_distance=v.NONNEGATIVE,
-        near_block_distance=v.NONNEGATIVE,
-    ),
+    'obstacles': _COURSE_RULES,
+    'rough': _COURSE_RULES,
 }
 
 
@@ -123,13 +145,17 @@ def _variation(value, name):
   return low if low == high else distributions.Uniform(low, high)
 
 
+# The tasks run over a course of features (ObstacleCourse), and its arena.
+COURSE_ARENAS = {'obstacles': BlockCourse, 'rough': RoughGround}
+
+
 def _build_arena(task_name, settings):
-  if task_name != 'obstacles':
+  if task_name not in COURSE_ARENAS:
     return Floor()
   layout = settings['layout']
   shift = float(settings['shift']) if layout == 'shifted' else 0.0
   num_blocks = settings['num_blocks']
-  return BlockCourse(
+  return COURSE_ARENAS[task_name](
       num_blocks=int(num_blocks),
       first_block=_variation(settings['first_block'], 'first_block'),
       spacing=_variation(settings['spacing'], 'spacing'),
@@ -139,8 +165,6 @@ def _build_arena(task_name, settings):
       layout_seed=None if layout == 'random' else settings['train_layout_seed'],
       max_blocks=max(int(num_blocks), 1),
       max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH)
-
-
 def load(task_name, **kwargs):
   """Builds `task_name`'s `composer.Environment` (a `dm_env.Environment`).
 
@@ -167,7 +191,7 @@ def load(task_name, **kwargs):
       reset_noise_scale=settings['reset_noise_scale'])
   walker = Cheetah()
   arena = _build_arena(task_name, settings)
-  if task_name == 'obstacles':
+  if task_name in COURSE_ARENAS:
     task = ObstacleCourse(
         walker, arena,
         max_obstacle_distance=settings['max_obstacle_distance'],

@@ -117,3 +117,24 @@ def test_block_taller_than_the_pool_is_rejected():
   arena = BlockCourse(num_blocks=3, height=distributions.Uniform(0.5, 1.5), max_height=1.0)
   with pytest.raises(ValueError, match='block height'):
     arena.draw_layout(np.random.RandomState(0))
+
+
+def test_rough_ground_has_steps_and_bumps_and_a_new_ground_each_episode():
+  env = hier_composer.load('rough', random_state=0)
+  env.reset()
+  first = env.task.arena.layout
+  env.reset()
+  second = env.task.arena.layout
+  assert not np.allclose(first.front, second.front)
+  for layout in (first, second):
+    gaps = layout.front[1:] - layout.back[:-1]
+    assert np.all(gaps >= -1e-9)                 # never overlapping
+    assert np.mean(gaps < 0.3) > 0.05            # some touch or nearly: steps
+    assert 0.05 <= layout.height.min() and layout.height.max() <= 0.3
+    # Longer than 9 m/s covers in an episode, so no run reaches its end.
+    assert layout.back[-1] > 450.0
+  # Not the block course: denser and lower.
+  course = hier_composer.load('obstacles', random_state=0)
+  course.reset()
+  blocks = course.task.arena.layout
+  assert layout.num_blocks / layout.back[-1] > 2 * blocks.num_blocks / blocks.back[-1]

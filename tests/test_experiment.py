@@ -23,7 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # A DDPG run small enough for CI: 100-step episodes, tiny networks.
 SMALL = ['--task=run', '--agent=ddpg', '--seed=3',
-         '--config.task.time_limit=5.0', '--config.total_steps=1500',
+         '--config.task.time_limit=5.0', '--config.total_steps=1000',
          '--config.checkpoint_every=300', '--config.eval_every=500',
          '--config.eval_episodes=1', '--config.log_every=100',
          '--config.agent.hidden_sizes=(32, 32)', '--config.agent.batch_size=32',
@@ -40,10 +40,17 @@ def _state(workdir):
   return checkpoint.load(os.path.join(workdir, run_folder.CHECKPOINT))['state']
 
 
+@pytest.fixture(scope='module')
+def reference(tmp_path_factory):
+  """The uninterrupted run the interrupted ones are compared with."""
+  workdir = tmp_path_factory.mktemp('reference') / 'run'
+  assert _train(workdir).wait(timeout=300) == 0
+  return workdir
+
+
 @pytest.mark.parametrize('sig', [signal.SIGKILL, signal.SIGTERM, signal.SIGINT])
-def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, sig):
-  reference, killed = tmp_path / 'reference', tmp_path / 'killed'
-  assert _train(reference).wait(timeout=300) == 0
+def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, reference, sig):
+  killed = tmp_path / 'killed'
   process = _train(killed)
   checkpoint_file = killed / run_folder.CHECKPOINT
   deadline = time.time() + 300
@@ -54,7 +61,7 @@ def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, sig):
   _, err = process.communicate(timeout=60)
   assert not (killed / run_folder.RESULT).exists(), 'the run finished before the kill'
   killed_at = checkpoint.load(checkpoint_file)['progress']['step']
-  assert killed_at < 1500
+  assert killed_at < 1000
   if sig != signal.SIGKILL:
     # The episode in progress finishes, then a checkpoint: nothing is lost.
     assert process.returncode == 128 + sig
@@ -112,25 +119,15 @@ def test_resuming_with_another_observation_size_fails_clearly(tmp_path):
   assert 'observation spec differs: saved 17 numbers' in err.strip().splitlines()[-1]
 
 
+# Through the command line: config_flags' parsing and our one-line errors.
 BAD_OVERRIDES = [
     ('--config.agent.actor_lrr=1', 'unknown config key --config.agent.actor_lrr'),
     ('--config.total_steps=abc', 'config.total_steps'),
-    ('--config.agent.tau=2.0', 'config.agent.tau=2.0: expected a number in [0, 1]'),
     ('--config.task.layout=train', 'unknown config key --config.task.layout'),
-    ('--config.agent.exploration=boltzmann',
-     "config.agent.exploration='boltzmann': expected one of ['param', 'gaussian', 'ou']"),
     ('--config.agent.hidden_sizes=(64,abc)', 'config.agent.hidden_sizes='),
     ('--config.agent.hidden_sizes=(64,-3)', 'config.agent.hidden_sizes=(64, -3): expected a '
      'non-empty tuple of integers >= 1'),
-    ('--config.agent.hidden_sizes=(0,)', 'config.agent.hidden_sizes=(0,): expected'),
-    ('--config.agent.hidden_sizes=()', 'config.agent.hidden_sizes=(): expected'),
-    ('--config.agent.updates_per_step=0', 'config.agent.updates_per_step=0: expected an integer >= 1'),
-    ('--config.eval_episodes=0', 'config.eval_episodes=0: expected an integer >= 1'),
-    ('--config.torch_threads=0', 'config.torch_threads=0: expected an integer >= 1'),
     ('--config.agent.critic_lr=inf', 'config.agent.critic_lr=inf: expected a finite number > 0'),
-    ('--config.agent.replay_capacity=16', 'config.agent.replay_capacity=16: expected >= config.agent.batch_size (256)'),
-    ('--config.task.reward_weights.control=nan', 'config.task.reward_weights.control=nan'),
-    ('--config.task.reset_noise_scale=-1.0', 'config.task.reset_noise_scale=-1.0'),
 ]
 
 
@@ -150,10 +147,41 @@ def test_bad_overrides_exit_with_one_line_and_write_nothing(tmp_path, override, 
   assert not workdir.exists()
 
 
+@pytest.mark.parametrize('agent,key,value,message', [
+    ('ddpg', 'agent.tau', 2.0, 'config.agent.tau=2.0: expected a number in [0, 1]'),
+    ('ddpg', 'agent.exploration', 'boltzmann',
+     "config.agent.exploration='boltzmann': expected one of ['param', 'gaussian', 'ou']"),
+    ('ddpg', 'agent.hidden_sizes', (0,), 'config.agent.hidden_sizes=(0,): expected'),
+    ('ddpg', 'agent.hidden_sizes', (), 'config.agent.hidden_sizes=(): expected'),
+    ('ddpg', 'agent.updates_per_step', 0, 'config.agent.updates_per_step=0: expected an integer >= 1'),
+    ('ddpg', 'eval_episodes', 0, 'config.eval_episodes=0: expected an integer >= 1'),
+    ('ddpg', 'torch_threads', 0, 'config.torch_threads=0: expected an integer >= 1'),
+    ('ddpg', 'agent.critic_lr', float('nan'), 'config.agent.critic_lr=nan: expected a finite'),
+    ('ddpg', 'agent.replay_capacity', 16,
+     'config.agent.replay_capacity=16: expected >= config.agent.batch_size (256)'),
+    ('ddpg', 'task.reward_weights.control', float('nan'), 'config.task.reward_weights.control=nan'),
+    ('ddpg', 'task.reset_noise_scale', -1.0, 'config.task.reset_noise_scale=-1.0'),
+    ('dqn_meta', 'agent.finetune.batch_size', 0, 'config.agent.finetune.batch_size=0'),
+    ('dqn_meta', 'agent.steps_per_option', 0, 'config.agent.steps_per_option=0'),
+    ('dqn_meta', 'agent.interrupt_every', 10,
+     'config.agent.interrupt_every=10: expected 0 (off) or 1..9'),
+    ('a2c', 'agent.log_std_bounds', (1.0, -5.0), 'config.agent.log_std_bounds=(1.0, -5.0)'),
+])
+def test_validation_names_every_bad_value(tmp_path, agent, key, value, message):
+  config = experiment_config.get_config('obstacles', agent)
+  *parents, leaf = key.split('.')
+  node = config
+  for parent in parents:
+    node = node[parent]
+  node[leaf] = value
+  with pytest.raises(ConfigError) as raised:
+    loop.run_experiment(config, tmp_path / 'never')
+  assert message in str(raised.value) and '\n' not in str(raised.value)
+  assert not (tmp_path / 'never').exists()
+
+
 @pytest.mark.parametrize('override,message', [
     ('--config.agent.finetune.actor_lr=-1', 'config.agent.finetune.actor_lr=-1'),
-    ('--config.agent.finetune.batch_size=0', 'config.agent.finetune.batch_size=0'),
-    ('--config.agent.interrupt_every=10', 'config.agent.interrupt_every=10: expected 0 (off) or 1..9'),
     ('--config.agent.option_paths=()', 'config.agent.option_paths=(): expected a non-empty tuple'),
 ])
 def test_bad_nested_meta_overrides_exit_with_one_line(tmp_path, override, message):

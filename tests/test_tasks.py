@@ -28,13 +28,14 @@ TestRunConformance = _conformance_case('run')
 TestJumpHighConformance = _conformance_case('jump_high')
 TestJumpFarConformance = _conformance_case('jump_far')
 TestObstaclesConformance = _conformance_case('obstacles')
+TestRoughConformance = _conformance_case('rough')
 
 
 @pytest.mark.parametrize('task_name', hier_composer.ALL_TASKS)
 def test_specs(task_name):
   env = hier_composer.load(task_name, random_state=0)
   expected = dict(PROPRIO)
-  if task_name == 'obstacles':
+  if task_name in ('obstacles', 'rough'):
     expected.update(obstacle_distance=(1,), obstacle_height=(1,))
   spec = env.observation_spec()
   assert {k: v.shape for k, v in spec.items()} == expected
