@@ -27,6 +27,12 @@ _COMMON = dict(
     control_timestep=0.05,
     physics_timestep=0.01,
     reset_noise_scale=0.1,      # Gym's start-state jitter
+    # Robust training, off by default (tasks/locomotion.py): random pushes
+    # on the torso, and episodes that end when the cheetah lies on its back.
+    push_probability=0.0,
+    push_force=0.0,             # newtons, the largest push along x and z
+    fall_ends_episode=False,
+    fall_penalty=0.0,           # the reward of the step that ends in a fall
     reward_weights=dict(forward_velocity=1.0, height_squared=0.0,
                         vertical_velocity=0.0, abs_pitch=0.0, control=0.1),
 )
@@ -90,6 +96,10 @@ _COMMON_RULES = dict(
     control_timestep=v.POSITIVE,
     physics_timestep=v.POSITIVE,
     reset_noise_scale=v.NONNEGATIVE,
+    push_probability=v.UNIT_INTERVAL,
+    push_force=v.NONNEGATIVE,
+    fall_ends_episode=v.BOOLEAN,
+    fall_penalty=v.NONNEGATIVE,
     reward_weights={name: v.FINITE for name in _COMMON['reward_weights']},
 )
 
@@ -188,7 +198,11 @@ def load(task_name, **kwargs):
       reward_weights=RewardWeights.from_mapping(weights),
       physics_timestep=settings['physics_timestep'],
       control_timestep=settings['control_timestep'],
-      reset_noise_scale=settings['reset_noise_scale'])
+      reset_noise_scale=settings['reset_noise_scale'],
+      push_probability=settings['push_probability'],
+      push_force=settings['push_force'],
+      fall_ends_episode=settings['fall_ends_episode'],
+      fall_penalty=settings['fall_penalty'])
   walker = Cheetah()
   arena = _build_arena(task_name, settings)
   if task_name in COURSE_ARENAS:

@@ -100,10 +100,16 @@ class Lock:
 
 
 class CsvLog:
-  """A CSV file of rows keyed by their first column, the env step."""
+  """A CSV file of rows keyed by their first column, the env step. An
+  existing file keeps its columns (a resumed run's rows line up with it)."""
 
   def __init__(self, path, columns):
     self.path, self.columns = path, list(columns)
+    if os.path.exists(path):
+      with open(path, newline='') as f:
+        header = next(csv.reader(f), None)
+      if header:
+        self.columns = header
 
   def write(self, row):
     buffer = io.StringIO()

@@ -244,3 +244,30 @@ def test_flips_near_block_counts_only_flips_close_to_a_block():
   assert metrics['flips'] == 5 and metrics['flips_near_block'] == 3
   # 10 steps: each flip and the upright step after it at the same place.
   assert metrics['near_block_fraction'] == pytest.approx(6 / 10)
+
+
+def test_a_fall_ends_the_episode_only_when_asked():
+  for ends in (False, True):
+    env = hier_composer.load('run', random_state=0, fall_ends_episode=ends, fall_penalty=5.0)
+    env.reset()
+    env.physics.data.qpos[1:3] = 0.5, np.pi     # on its back
+    env.physics.forward()
+    timestep = env.step(np.zeros(6))
+    assert timestep.last() == ends
+    if ends:
+      assert timestep.discount == 0.0 and timestep.reward == -5.0
+      assert env.episode_metrics()['fell']
+    else:
+      assert timestep.discount == 1.0 and not env.episode_metrics()['fell']
+
+
+def test_pushes_are_seeded_and_change_the_motion():
+  def torso_path(**settings):
+    env = hier_composer.load('run', random_state=3, **settings)
+    env.reset()
+    return np.array([env.step(np.zeros(6)).observation['walker/torso_velocity']
+                     for _ in range(20)])
+  calm = torso_path()
+  pushed = torso_path(push_probability=1.0, push_force=200.0)
+  np.testing.assert_array_equal(pushed, torso_path(push_probability=1.0, push_force=200.0))
+  assert np.abs(pushed - calm).max() > 0.1

@@ -12,6 +12,14 @@ z the torso height, v_z the torso's vertical velocity and theta its pitch,
 all read after the step, and u the action clipped to the actuators' range.
 `run` is the special case c1=1, c5=0.1: Gym's HalfCheetah reward. The
 forward speed is not capped.
+
+Two settings make a task harder to learn and its skills sturdier, both off
+by default (the report's tasks): random pushes (with probability
+`push_probability` a control step gets a force of up to `push_force` N on
+the torso, forward/backward and up/down, as Lee et al. 2019 push their
+primitives), and `fall_ends_episode`: lying on its back ends the episode
+(discount 0) with reward -`fall_penalty` for that step (bisk's
+termination).
 """
 
 import dataclasses
@@ -44,8 +52,14 @@ class Locomotion(composer.Task):
 
   def __init__(self, walker, arena, reward_weights=RewardWeights(),
                physics_timestep=0.01, control_timestep=0.05,
-               reset_noise_scale=0.1):
+               reset_noise_scale=0.1, push_probability=0.0, push_force=0.0,
+               fall_ends_episode=False, fall_penalty=0.0):
     self._walker = walker
+    self._push_probability = float(push_probability)
+    self._push_force = float(push_force)
+    self._fall_ends_episode = bool(fall_ends_episode)
+    self._fall_penalty = float(fall_penalty)
+    self._fallen = False
     self._arena = arena
     self._arena.attach(self._walker)
     self._weights = reward_weights
@@ -84,6 +98,8 @@ class Locomotion(composer.Task):
     self._gait = {'steps': 0, 'upright': 0, 'airborne': 0, 'flips': 0,
                   'peak_height': float(self._walker.torso_height(physics))}
     self._upside_down = bool(self._walker.is_upside_down(physics))
+    self._fallen = False
+    self._walker.push(physics, (0.0, 0.0))
 
   def torso_x(self, physics):
     return float(self._walker.root_qpos(physics)[0])
@@ -95,6 +111,10 @@ class Locomotion(composer.Task):
     self._action = np.clip(action, *self._ctrl_range)
     physics.set_control(self._action)
     self._x_before = self.torso_x(physics)
+    if self._push_probability:
+      pushed = random_state.uniform() < self._push_probability
+      force = random_state.uniform(-self._push_force, self._push_force, size=2)
+      self._walker.push(physics, force if pushed else (0.0, 0.0))
 
   def after_step(self, physics, random_state):
     gait = self._gait
@@ -114,6 +134,15 @@ class Locomotion(composer.Task):
                     + w.vertical_velocity * t['vertical_velocity']
                     - w.abs_pitch * t['abs_pitch']
                     - w.control * t['control'])
+    if self._fall_ends_episode and self._walker.has_fallen(physics):
+      self._fallen = True
+      self._reward = -self._fall_penalty
+
+  def should_terminate_episode(self, physics):
+    return self._fallen
+
+  def get_discount(self, physics):
+    return 0.0 if self._fallen else 1.0
 
   def reward_terms(self, physics):
     """The unweighted terms of the reward for the step just taken."""
@@ -150,6 +179,7 @@ class Locomotion(composer.Task):
     return {'distance': distance,
             'mean_speed': distance / (steps * self.control_timestep),
             'upside_down': bool(self._walker.is_upside_down(physics)),
+            'fell': self._fallen,
             'flips': gait['flips'],
             'upright_fraction': gait['upright'] / steps,
             'airborne_fraction': gait['airborne'] / steps,

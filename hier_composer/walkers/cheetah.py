@@ -142,6 +142,16 @@ class Cheetah(composer.Entity):
     """Whether the torso's up axis points below the horizon."""
     return physics.data.xmat[self._torso_id, 8] < 0.0
 
+  def has_fallen(self, physics, up_axis_z=-0.8):
+    """Lying on its back: the torso's up axis points nearly straight down
+    (its world z below `up_axis_z`; bisk's HalfCheetah test uses -0.8)."""
+    return physics.data.xmat[self._torso_id, 8] < up_axis_z
+
+  def push(self, physics, force):
+    """Applies `force` (x, z, in newtons) at the torso's center of mass
+    until changed; zeros clear it."""
+    physics.data.xfrc_applied[self._torso_id, [0, 2]] = force
+
 
 class CheetahObservables(composer.Observables):
   """Proprioception: 17 numbers, the same content as Gym's HalfCheetah."""
