@@ -45,9 +45,13 @@ def _agent_config(run_dir):
 
 
 def method_name(run_dir, spec):
-  """E.g. 'dqn_meta+finetune (trained on train)'."""
+  """E.g. 'dqn_meta+finetune (trained on train)'; options from a library
+  folder other than checkpoints/ (the report's) add it: 'dqn_meta[rough]'."""
   agent = _agent_config(run_dir)
   name = spec['agent']
+  folders = {os.path.dirname(p) for p in agent.get('option_paths') or ()}
+  if folders and folders != {'checkpoints'}:
+    name += f"[{','.join(sorted(os.path.basename(f) for f in folders))}]"
   if agent.get('finetune', {}).get('enabled'):
     name += '+finetune'
   if agent.get('interrupt_every'):

@@ -107,3 +107,15 @@ def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
       '| dqn_meta (trained on train) | train | 2.00 | 0.50 [0.20] | 0.25 [0.40] | '
       'run 0.75, jump 0.25 |']
   assert aggregate.flips_table(aggregate.collect(tmp_path / 'old')) == ''
+
+
+def test_a_library_other_than_the_reports_names_its_method(tmp_path):
+  meta = {'name': 'dqn_meta', 'steps_per_option': 10, 'interrupt_every': 0,
+          'finetune': {'enabled': False},
+          'option_paths': ['checkpoints/rough/a.pt', 'checkpoints/rough/b.pt']}
+  _fake_run(tmp_path / 'new', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta)
+  _fake_run(tmp_path / 'old', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
+            dict(meta, option_paths=['checkpoints/run.pt']))
+  groups = aggregate.collect([tmp_path / 'new', tmp_path / 'old'])
+  assert sorted(m for m, _ in groups) == ['dqn_meta (trained on train)',
+                                          'dqn_meta[rough] (trained on train)']
