@@ -7,7 +7,7 @@ fp32 matmuls, as the Table 1 runs it is compared with."""
 from launch.sweeps import meta_variant
 
 LIBRARY = ('checkpoints/rough/run_rough.pt', 'checkpoints/rough/jump_far_rough.pt',
-           'checkpoints/rough/run_flat.pt')
+           'checkpoints/rough/run_td3.pt')
 
 
 def get_sweep():
