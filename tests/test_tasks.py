@@ -271,3 +271,17 @@ def test_pushes_are_seeded_and_change_the_motion():
   pushed = torso_path(push_probability=1.0, push_force=200.0)
   np.testing.assert_array_equal(pushed, torso_path(push_probability=1.0, push_force=200.0))
   assert np.abs(pushed - calm).max() > 0.1
+
+
+def test_the_height_term_counts_from_the_ground_under_the_torso():
+  env = hier_composer.load('obstacles', random_state=0, num_blocks=1, first_block=(1.0, 1.0),
+                           block_height=(0.3, 0.3), block_length=(4.0, 4.0))
+  env.reset()
+  task, physics = env.task, env.physics
+  assert task.ground_height(physics) == 0.0
+  physics.data.qpos[0] = 3.0 - float(task.walker.torso_com(physics)[0]) + physics.data.qpos[0]
+  physics.forward()
+  assert task.ground_height(physics) == pytest.approx(0.3)
+  env.step(np.zeros(6))
+  z = float(task.walker.torso_height(physics))
+  assert task.reward_terms(physics)['height_squared'] == pytest.approx((z - 0.3) ** 2)

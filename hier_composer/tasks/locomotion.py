@@ -8,7 +8,7 @@ reward
 
 where v_x is the torso's forward speed averaged over the control step (the
 distance covered divided by the control timestep, as in Gym's HalfCheetah),
-z the torso height, v_z the torso's vertical velocity and theta its pitch,
+z the torso height above the ground under it, v_z the torso's vertical velocity and theta its pitch,
 all read after the step, and u the action clipped to the actuators' range.
 `run` is the special case c1=1, c5=0.1: Gym's HalfCheetah reward. The
 forward speed is not capped.
@@ -149,11 +149,18 @@ class Locomotion(composer.Task):
     x, _, pitch = self._walker.root_qpos(physics)
     return {
         'forward_velocity': (x - self._x_before) / self.control_timestep,
-        'height_squared': float(self._walker.torso_height(physics)) ** 2,
+        'height_squared': (float(self._walker.torso_height(physics))
+                           - self.ground_height(physics)) ** 2,
         'vertical_velocity': float(self._walker.root_qvel(physics)[1]),
         'abs_pitch': abs(float(pitch)),
         'control': float(np.dot(self._action, self._action)),
     }
+
+  def ground_height(self, physics):
+    """Height of the ground under the torso: the height term of the reward
+    counts from it, so standing on a box is not jumping. Flat: 0."""
+    del physics
+    return 0.0
 
   @property
   def flips(self):

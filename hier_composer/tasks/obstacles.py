@@ -86,6 +86,13 @@ class ObstacleCourse(Locomotion):
     self._steps_near_block += near
     self._flips_near_block += near and self.flips > flips
 
+  def ground_height(self, physics):
+    """The top of the block under the torso's center of mass, else 0."""
+    layout = self._arena.layout
+    x = self.torso_com_x(physics)
+    over = (layout.front <= x) & (x <= layout.back)
+    return float(layout.height[over].max()) if np.any(over) else 0.0
+
   def is_over_block(self, physics):
     layout = self._arena.layout
     x = self.torso_com_x(physics)
