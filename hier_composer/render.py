@@ -33,6 +33,7 @@ def save_animation(frames, path, fps=20):
   if not str(path).endswith('.gif'):
     raise ValueError(f'animation path {path!r}: expected a .gif file name')
   images = [Image.fromarray(np.asarray(f, dtype=np.uint8)) for f in frames]
+  os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
   tmp = f'{path}.tmp'
   images[0].save(tmp, format='GIF', save_all=True, append_images=images[1:],
                  duration=int(1000 / fps), loop=0)

@@ -56,6 +56,20 @@ def check_writable(flag, path):
     raise ConfigError(f'{flag}={path}: cannot write into {existing}')
 
 
+def check_evaluation_outputs(episodes, json_path, gif_path, gif_every):
+  """Raises ConfigError for an evaluation that could not write its results
+  (checked before its first episode)."""
+  if episodes < 1:
+    raise ConfigError(f'--episodes={episodes}: expected >= 1')
+  if gif_every < 1:
+    raise ConfigError(f'--gif_every={gif_every}: expected >= 1')
+  if gif_path and not gif_path.endswith('.gif'):
+    raise ConfigError(f'--gif={gif_path}: expected a .gif file name')
+  for flag, out in (('--json', json_path), ('--gif', gif_path)):
+    if out:
+      check_writable(flag, out)
+
+
 @contextlib.contextmanager
 def one_line_errors():
   """Bad input exits with `error: <message>`; anything else propagates."""

@@ -66,19 +66,6 @@ flags.DEFINE_float('gif_seconds', None, 'Only the first this many seconds of the
 _CONFIG = config_flags.DEFINE_config_dict('config', _initial_config())
 
 
-def check_outputs(episodes, json_path, gif_path, gif_every):
-  """Raises ConfigError for an output that could not be written."""
-  if episodes < 1:
-    raise experiment_config.ConfigError(f'--episodes={episodes}: expected >= 1')
-  if gif_every < 1:
-    raise experiment_config.ConfigError(f'--gif_every={gif_every}: expected >= 1')
-  if gif_path and not gif_path.endswith('.gif'):
-    raise experiment_config.ConfigError(f'--gif={gif_path}: expected a .gif file name')
-  for flag, out in (('json', json_path), ('gif', gif_path)):
-    if out:
-      cli.check_writable(f'--{flag}', out)
-
-
 def main(argv):
   del argv
   f = flags.FLAGS
@@ -87,7 +74,7 @@ def main(argv):
   if f.layout:
     overrides['layout'] = f.layout
   with cli.one_line_errors():
-    check_outputs(f.episodes, f.json, f.gif, f.gif_every)
+    cli.check_evaluation_outputs(f.episodes, f.json, f.gif, f.gif_every)
     summary = rollouts.evaluate_checkpoint(f.checkpoint, f.episodes, f.seed, f.task,
                                            overrides, gif=f.gif, gif_every=f.gif_every,
                                            gif_seconds=f.gif_seconds)

@@ -1,6 +1,7 @@
 """Headless evaluation of checkpoints, and the export of shippable ones."""
 
 import json
+import re
 import os
 import subprocess
 import sys
@@ -13,7 +14,9 @@ from agents import checkpoint
 from launch import rollouts
 from launch import loop
 from launch import run_folder
+from launch import cli
 from launch import export
+from launch.configs.experiment import ConfigError
 from tests.conftest import tiny_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -59,24 +62,29 @@ def _evaluate_cli(*args, timeout=120):
                         capture_output=True, text=True, timeout=timeout)
 
 
-@pytest.mark.parametrize('flag,message', [
-    ('--episodes=0', '--episodes=0: expected >= 1'),
-    ('--gif={tmp}/file.txt/roll.gif', 'cannot write into'),
-    ('--gif={tmp}/roll.png', 'expected a .gif file name'),
-    ('--json={tmp}', 'is a folder'),
+@pytest.mark.parametrize('episodes,json_path,gif,message', [
+    (0, None, None, '--episodes=0: expected >= 1'),
+    (5, None, '{tmp}/file.txt/roll.gif', 'cannot write into'),
+    (5, None, '{tmp}/roll.png', 'expected a .gif file name'),
+    (5, '{tmp}', None, 'is a folder'),
 ])
-def test_evaluate_checks_its_outputs_before_the_first_episode(tiny_ddpg_run, tmp_path,
-                                                              flag, message):
+def test_evaluate_checks_its_outputs(tmp_path, episodes, json_path, gif, message):
+  (tmp_path / 'file.txt').write_text('not a folder')
+  fill = lambda p: p and p.format(tmp=tmp_path)
+  with pytest.raises(ConfigError, match=re.escape(message)):
+    cli.check_evaluation_outputs(episodes, fill(json_path), fill(gif), 2)
+
+
+def test_evaluate_cli_fails_before_the_first_episode(tiny_ddpg_run, tmp_path):
   (tmp_path / 'file.txt').write_text('not a folder')
   started = time.time()
-  result = _evaluate_cli(f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}',
-                         '--episodes=50', flag.format(tmp=tmp_path))
+  result = _evaluate_cli(f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}', '--episodes=50',
+                         f'--gif={tmp_path}/file.txt/roll.gif')
   assert result.returncode != 0
   lines = result.stderr.strip().splitlines()
-  assert message in lines[-1] and lines[-1].startswith('error: '), result.stderr
-  assert 'Traceback' not in result.stderr
+  assert lines[-1].startswith('error: --gif=') and 'Traceback' not in result.stderr
   assert time.time() - started < 60   # not after 50 episodes
-  assert sorted(os.listdir(tmp_path)) == ['file.txt']
+  assert os.listdir(tmp_path) == ['file.txt']
 
 
 def test_evaluate_takes_any_task_setting(tiny_ddpg_run, tmp_path):

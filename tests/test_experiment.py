@@ -18,6 +18,7 @@ from launch.configs.experiment import ConfigError
 from launch import loop
 from launch import run_folder
 from launch.configs import experiment as experiment_config
+from tests.conftest import tiny_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -105,18 +106,16 @@ def test_outputs_and_refusal_to_overwrite(tmp_path):
 
 def test_resuming_with_another_observation_size_fails_clearly(tmp_path):
   workdir = tmp_path / 'run'
-  assert _train(workdir, '--config.total_steps=300').wait(timeout=300) == 0
+  loop.run_experiment(tiny_config(steps=100), workdir)
   os.remove(workdir / run_folder.RESULT)
-  process = _train(workdir, '--resume', '--config.agent.observation_keys=("walker/joints_pos",)')
-  _, err = process.communicate(timeout=300)
-  assert process.returncode != 0
-  assert 'config.agent.observation_keys (saved None' in err.strip().splitlines()[-1]
+  config = tiny_config(steps=100)
+  config.agent.observation_keys = ('walker/joints_pos',)
+  with pytest.raises(ConfigError, match=r'config.agent.observation_keys \(saved None'):
+    loop.run_experiment(config, workdir, resume=True)
   # Without the saved config, the checkpoint's own description still says it.
   os.remove(workdir / run_folder.CONFIG)
-  process = _train(workdir, '--resume', '--config.agent.observation_keys=("walker/joints_pos",)')
-  _, err = process.communicate(timeout=300)
-  assert process.returncode != 0
-  assert 'observation spec differs: saved 17 numbers' in err.strip().splitlines()[-1]
+  with pytest.raises(checkpoint.CheckpointError, match='observation spec differs: saved 17 numbers'):
+    loop.run_experiment(config, workdir, resume=True)
 
 
 # Through the command line: config_flags' parsing and our one-line errors.

@@ -106,15 +106,11 @@ def test_resume_refuses_another_config_and_names_the_keys(tmp_path, change, name
 
 def test_resume_on_another_task_is_refused(tmp_path):
   workdir = tmp_path / 'run'
-  assert _train(workdir, '--config.total_steps=100').wait(timeout=300) == 0
-  result = subprocess.run(
-      [sys.executable, os.path.join(os.path.dirname(os.path.dirname(__file__)),
-                                    'launch', 'train.py'),
-       '--task=jump_high', '--agent=ddpg', f'--workdir={workdir}', '--resume'],
-      capture_output=True, text=True, timeout=120)
-  assert result.returncode != 0
-  last = result.stderr.strip().splitlines()[-1]
-  assert last.startswith('error: --resume with a config that differs') and 'config.task' in last
+  loop.run_experiment(_config(100), workdir)
+  other = tiny_config('jump_high', steps=100)
+  with pytest.raises(ConfigError, match='--resume with a config that differs') as raised:
+    loop.run_experiment(other, workdir, resume=True)
+  assert 'config.task.reward_weights.height_squared' in str(raised.value)
 
 
 def test_a_finished_run_says_so_or_trains_on_with_a_larger_total(tmp_path):
