@@ -76,9 +76,11 @@ TASK_DEFAULTS = {
         _COMMON,
         layout='random',
         train_layout_seed=0,
-        num_blocks=140,          # ~480 m: 9.5 m/s for 50 s
+        num_blocks=100,          # ~640 m: 12 m/s for 50 s
         first_block=(1.0, 3.0),
-        spacing=(0.0, 4.0),      # 0: boxes touch, a step up or down
+        # 0: boxes touch, a step up or down; up to 10 m of flat ground, so
+        # that the distances seen on the course (up to 11 m) are seen here.
+        spacing=(0.0, 10.0),
         block_height=(0.05, 0.3),
         block_length=(0.3, 2.5),
         shift=1.0,

@@ -129,12 +129,13 @@ def test_rough_ground_has_steps_and_bumps_and_a_new_ground_each_episode():
   for layout in (first, second):
     gaps = layout.front[1:] - layout.back[:-1]
     assert np.all(gaps >= -1e-9)                 # never overlapping
-    assert np.mean(gaps < 0.3) > 0.05            # some touch or nearly: steps
+    assert gaps.min() < 0.5 and gaps.max() > 8   # steps, and long flat stretches
     assert 0.05 <= layout.height.min() and layout.height.max() <= 0.3
-    # Longer than 9 m/s covers in an episode, so no run reaches its end.
-    assert layout.back[-1] > 450.0
-  # Not the block course: denser and lower.
+    # Longer than 12 m/s covers in an episode, so no run reaches its end.
+    assert layout.back[-1] > 600.0
+  # Not the block course: denser, lower on average, some features short.
   course = hier_composer.load('obstacles', random_state=0)
   course.reset()
   blocks = course.task.arena.layout
-  assert layout.num_blocks / layout.back[-1] > 2 * blocks.num_blocks / blocks.back[-1]
+  assert layout.num_blocks / layout.back[-1] > blocks.num_blocks / blocks.back[-1]
+  assert layout.height.mean() < blocks.height.mean()

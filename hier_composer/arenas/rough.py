@@ -16,9 +16,9 @@ class RoughGround(BlockCourse):
   """A `BlockCourse` whose features may touch (min_spacing 0): steps and
   bumps. Arguments as `BlockCourse`'s."""
 
-  def _build(self, num_blocks=120, first_block=2.0, spacing=1.5, height=0.15,
+  def _build(self, num_blocks=100, first_block=2.0, spacing=5.0, height=0.15,
              length=1.0, shift=0.0, layout_seed=None, min_spacing=0.0,
-             max_blocks=120, max_height=1.0, max_length=4.0, width=0.8,
+             max_blocks=100, max_height=1.0, max_length=4.0, width=0.8,
              name='rough_ground'):
     super()._build(num_blocks=num_blocks, first_block=first_block, spacing=spacing,
                    height=height, length=length, shift=shift, layout_seed=layout_seed,
