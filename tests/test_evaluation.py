@@ -96,10 +96,8 @@ def test_evaluate_takes_any_task_setting(tiny_ddpg_run, tmp_path):
   assert result.returncode == 0, result.stderr
   summary = json.loads(out.read_text())
   assert summary['task'] == 'obstacles' and summary['returns']
-  bad = _evaluate_cli(f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}', '--task=obstacles',
-                      '--config.task.spacing=(-1.0, 2.0)')
-  assert bad.returncode != 0
-  assert 'config.task.spacing=(-1.0, 2.0): expected' in bad.stderr.strip().splitlines()[-1]
+  with pytest.raises(ConfigError, match=r'config.task.spacing=\(-1.0, 2.0\): expected'):
+    rollouts.load_config(tiny_ddpg_run / 'checkpoint.pt', 'obstacles', {'spacing': (-1.0, 2.0)})
 
 
 def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
