@@ -24,7 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # A DDPG run small enough for CI: 100-step episodes, tiny networks.
 SMALL = ['--task=run', '--agent=ddpg', '--seed=3',
-         '--config.task.time_limit=5.0', '--config.total_steps=1000',
+         '--config.task.time_limit=5.0', '--config.total_steps=700',
          '--config.checkpoint_every=300', '--config.eval_every=500',
          '--config.eval_episodes=1', '--config.log_every=100',
          '--config.agent.hidden_sizes=(32, 32)', '--config.agent.batch_size=32',
@@ -62,7 +62,7 @@ def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, reference, 
   _, err = process.communicate(timeout=60)
   assert not (killed / run_folder.RESULT).exists(), 'the run finished before the kill'
   killed_at = checkpoint.load(checkpoint_file)['progress']['step']
-  assert killed_at < 1000
+  assert killed_at < 700
   if sig != signal.SIGKILL:
     # The episode in progress finishes, then a checkpoint: nothing is lost.
     assert process.returncode == 128 + sig

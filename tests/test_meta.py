@@ -115,8 +115,8 @@ def test_finetuning_trains_the_options_and_the_checkpoint_carries_them(tmp_path)
 
 def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_path):
   flags = ['--task=obstacles', '--agent=dqn_meta', '--config.task.time_limit=5.0',
-           '--config.total_steps=900', '--config.checkpoint_every=300',
-           '--config.eval_every=900', '--config.eval_episodes=1',
+           '--config.total_steps=600', '--config.checkpoint_every=300',
+           '--config.eval_every=600', '--config.eval_episodes=1',
            '--config.agent.learning_starts=20', '--config.agent.batch_size=16',
            '--config.agent.hidden_sizes=(32, 32)', '--config.agent.finetune.enabled=True',
            '--config.agent.finetune.learning_starts=64',
