@@ -76,12 +76,12 @@ def validate(config):
     if part not in config or 'name' not in config[part]:
       raise ConfigError(f'config.{part}.name: missing')
   agent_module = _agent_module(config.agent.name)
-  task_settings = tasks.load_kwargs(config.task)
-  hier_composer.check_settings(config.task.name, task_settings, prefix='config.task')
-  rules = dict(RULES, task=dict(hier_composer.TASK_RULES[config.task.name],
-                                name=v.STRING),
-               agent=agent_module.RULES)
-  v.check(config, rules, 'config')
+  # The task's settings by the task's own check (its rules and the rules
+  # between them); everything else by the rules declared here and the agent's.
+  hier_composer.check_settings(config.task.name, tasks.load_kwargs(config.task),
+                               prefix='config.task')
+  v.check({k: config[k] for k in config if k != 'task'},
+          dict(RULES, agent=agent_module.RULES), 'config')
   for key in RULES:
     if key not in config:
       raise ConfigError(f'config.{key}: missing')
