@@ -19,6 +19,7 @@ from hier_composer.environment import Environment
 from hier_composer.tasks.locomotion import Locomotion
 from hier_composer.tasks.locomotion import RewardWeights
 from hier_composer.tasks.obstacles import ObstacleCourse
+from hier_composer import start_states
 from hier_composer import validation as v
 from hier_composer.walkers.cheetah import Cheetah
 
@@ -33,6 +34,11 @@ _COMMON = dict(
     push_force=0.0,             # newtons, the largest push along x and z
     fall_ends_episode=False,
     fall_penalty=0.0,           # the reward of the step that ends in a fall
+    # Start-state diversity, off by default (hier_composer/start_states.py):
+    # an .npz of harvested states (launch/harvest_states.py), and the
+    # probability that an episode starts from one of them.
+    start_states='',
+    start_state_probability=0.0,
     reward_weights=dict(forward_velocity=1.0, height_squared=0.0,
                         vertical_velocity=0.0, abs_pitch=0.0, control=0.1),
 )
@@ -102,6 +108,8 @@ _COMMON_RULES = dict(
     push_force=v.NONNEGATIVE,
     fall_ends_episode=v.BOOLEAN,
     fall_penalty=v.NONNEGATIVE,
+    start_states=v.STRING,
+    start_state_probability=v.UNIT_INTERVAL,
     reward_weights={name: v.FINITE for name in _COMMON['reward_weights']},
 )
 
@@ -146,6 +154,10 @@ def check_settings(task_name, settings, prefix=None):
     raise v.ConfigError(
         f"{prefix}.control_timestep={merged['control_timestep']!r}: expected a whole "
         f"multiple of physics_timestep ({merged['physics_timestep']!r})")
+  if merged['start_state_probability'] > 0 and not merged['start_states']:
+    raise v.ConfigError(
+        f"{prefix}.start_state_probability={merged['start_state_probability']!r}: "
+        f"expected 0 without a start_states file")
 
 
 def _variation(value, name):
@@ -204,8 +216,12 @@ def load(task_name, **kwargs):
       push_probability=settings['push_probability'],
       push_force=settings['push_force'],
       fall_ends_episode=settings['fall_ends_episode'],
-      fall_penalty=settings['fall_penalty'])
+      fall_penalty=settings['fall_penalty'],
+      start_state_probability=settings['start_state_probability'])
   walker = Cheetah()
+  if settings['start_states']:
+    task_kwargs['start_states'] = start_states.read(
+        settings['start_states'], num_joints=len(walker.all_joints))
   arena = _build_arena(task_name, settings)
   if task_name in COURSE_ARENAS:
     task = ObstacleCourse(

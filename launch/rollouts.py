@@ -95,36 +95,56 @@ def load_agent(path, task_name=None, task_overrides=None, seed=0):
   return agent, env, config
 
 
-class FrameRecorder:
-  """Frames of the first episode at every `every`-th env step, up to
-  `seconds` of it, also under the option layer (whose own steps are many
-  env steps long)."""
+class StepRecorder:
+  """Calls `record(low_level_env, episode)` at every `every`-th env step of
+  an episode (its reset included), also under the option layer, whose own
+  steps are many env steps long; passed to `evaluate` as `on_step`.
 
-  def __init__(self, env, every=2, seconds=None):
-    self.frames = []
+  Args:
+    env: the environment `evaluate` runs (plain or `OptionEnvironment`).
+    record: what to do with the low-level environment at a recorded step.
+    every: record every n-th env step.
+    seconds: only the first this many seconds of each episode.
+    episodes: record only these episode indices (default: all).
+  """
+
+  def __init__(self, env, record, every=1, seconds=None, episodes=None):
     self.low_level = env.environment if isinstance(env, OptionEnvironment) else env
+    self._record_fn = record
     self._every = every
     self._last_step = (float('inf') if seconds is None
                        else seconds / self.low_level.control_timestep())
+    self._episodes = None if episodes is None else frozenset(episodes)
+    self._episode = 0
     self._env_step = 0
-    self._recording = False
     if self.low_level is not env:
       env.add_step_observer(self._record)
 
-  def fps(self):
-    return max(1, int(round(1 / (self.low_level.control_timestep() * self._every))))
-
   def _record(self, low_level_env):
-    if (self._recording and self._env_step % self._every == 0
-        and self._env_step <= self._last_step):
-      self.frames.append(render.course_frame(low_level_env))
+    if ((self._episodes is None or self._episode in self._episodes)
+        and self._env_step % self._every == 0 and self._env_step <= self._last_step):
+      self._record_fn(low_level_env, self._episode)
     self._env_step += 1
 
   def on_step(self, env, episode, t):
-    """`evaluate`'s hook: the reset's frame, and each step's for a plain env."""
-    self._recording = episode == 0
+    """`evaluate`'s hook: the reset's step, and each step of a plain env."""
+    if t == 0:
+      self._episode, self._env_step = episode, 0
     if env is self.low_level or t == 0:
       self._record(self.low_level)
+
+
+class FrameRecorder(StepRecorder):
+  """Frames of the first episode at every `every`-th env step, up to
+  `seconds` of it."""
+
+  def __init__(self, env, every=2, seconds=None):
+    self.frames = []
+    super().__init__(env, lambda low_level, _: self.frames.append(
+        render.course_frame(low_level)), every, seconds, episodes=(0,))
+
+  def fps(self):
+    return max(1, int(round(1 / (self.low_level.control_timestep() * self._every))))
 
 
 def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,

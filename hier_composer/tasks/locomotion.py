@@ -20,6 +20,12 @@ the torso, forward/backward and up/down, as Lee et al. 2019 push their
 primitives), and `fall_ends_episode`: lying on its back ends the episode
 (discount 0) with reward -`fall_penalty` for that step (bisk's
 termination).
+
+Start-state diversity (hier_composer/start_states.py), also off by default:
+with probability `start_state_probability` an episode begins from one of
+`start_states` (states other policies reached: mid-stride, mid-air,
+upside down), jittered like the standing start. The start line is flat
+ground in every arena of the project.
 """
 
 import dataclasses
@@ -53,8 +59,11 @@ class Locomotion(composer.Task):
   def __init__(self, walker, arena, reward_weights=RewardWeights(),
                physics_timestep=0.01, control_timestep=0.05,
                reset_noise_scale=0.1, push_probability=0.0, push_force=0.0,
-               fall_ends_episode=False, fall_penalty=0.0):
+               fall_ends_episode=False, fall_penalty=0.0, start_states=None,
+               start_state_probability=0.0):
     self._walker = walker
+    self._start_states = start_states
+    self._start_state_probability = float(start_state_probability)
     self._push_probability = float(push_probability)
     self._push_force = float(push_force)
     self._fall_ends_episode = bool(fall_ends_episode)
@@ -87,11 +96,16 @@ class Locomotion(composer.Task):
     return self._arena
 
   def initialize_episode(self, physics, random_state):
-    # Gym's HalfCheetah start: the zero pose, jittered.
+    # Gym's HalfCheetah start: the zero pose, jittered; or a harvested
+    # state, jittered the same way.
     noise = self._reset_noise_scale
     joints = physics.bind(self._walker.all_joints)
-    joints.qpos = random_state.uniform(-noise, noise, size=len(joints.qpos))
-    joints.qvel = noise * random_state.standard_normal(size=len(joints.qvel))
+    qpos, qvel = np.zeros(len(joints.qpos)), np.zeros(len(joints.qvel))
+    if (self._start_states is not None and self._start_state_probability > 0
+        and random_state.uniform() < self._start_state_probability):
+      qpos, qvel = self._start_states.sample(random_state)
+    joints.qpos = qpos + random_state.uniform(-noise, noise, size=len(qpos))
+    joints.qvel = qvel + noise * random_state.standard_normal(size=len(qvel))
     physics.forward()  # derived quantities (xpos, xipos) for what follows
     self._x_start = self._x_before = self.torso_x(physics)
     self._reward = 0.0

@@ -1,0 +1,100 @@
+"""Start-state diversity: the file, the task setting and the harvester."""
+
+import numpy as np
+import pytest
+
+import hier_composer
+from hier_composer import start_states
+from launch import harvest_states
+
+_NUM_JOINTS = 9
+
+
+def _write(path, qpos, qvel=None, sources=None):
+  qpos = np.asarray(qpos, dtype=float)
+  qvel = np.zeros_like(qpos) if qvel is None else np.asarray(qvel, dtype=float)
+  sources = np.array(['test'] * len(qpos)) if sources is None else sources
+  path.write_bytes(start_states.StartStates(qpos, qvel, sources).to_bytes())
+  return str(path)
+
+
+def _upside_down_state(z=0.3):
+  qpos = np.zeros(_NUM_JOINTS)
+  qpos[1:3] = z, np.pi  # root z, pitch: on its back
+  return qpos
+
+
+def test_episodes_start_from_the_file_with_the_given_probability(tmp_path):
+  path = _write(tmp_path / 'states.npz', [_upside_down_state()])
+  env = hier_composer.load('rough', random_state=0, start_states=path,
+                           start_state_probability=0.5, reset_noise_scale=0.0)
+  flipped = []
+  for _ in range(40):
+    env.reset()
+    flipped.append(bool(env.task.walker.is_upside_down(env.physics)))
+    if flipped[-1]:
+      np.testing.assert_allclose(env.task.walker.root_qpos(env.physics), [0, 0.3, np.pi])
+  assert 10 <= sum(flipped) <= 30, sum(flipped)
+
+
+def test_off_by_default_and_probability_zero_leave_the_episode_unchanged(tmp_path):
+  path = _write(tmp_path / 'states.npz', [_upside_down_state()])
+  def first_observations(**settings):
+    env = hier_composer.load('run', random_state=4, **settings)
+    return [env.reset().observation['walker/joints_pos'] for _ in range(3)]
+  np.testing.assert_array_equal(
+      first_observations(), first_observations(start_states=path, start_state_probability=0.0))
+
+
+def test_a_state_keeps_its_height_above_the_ground_it_was_captured_on():
+  env = hier_composer.load('obstacles', random_state=0, num_blocks=1, first_block=(1.0, 1.0),
+                           block_height=(0.3, 0.3), block_length=(4.0, 4.0))
+  env.reset()
+  physics, walker = env.physics, env.task.walker
+  physics.data.qpos[0] += 3.0 - float(walker.torso_com(physics)[0])
+  physics.data.qpos[1] += 0.3  # standing on the block
+  physics.forward()
+  qpos, _ = start_states.capture(walker, physics, env.task.ground_height(physics))
+  assert qpos[0] == 0.0
+  assert qpos[1] == pytest.approx(physics.data.qpos[1] - 0.3)
+
+
+@pytest.mark.parametrize('settings, message', [
+    (dict(start_state_probability=0.5), 'expected 0 without a start_states file'),
+    (dict(start_states='/no/such.npz', start_state_probability=0.5), 'no such file'),
+    (dict(start_state_probability=1.5, start_states='x.npz'), 'a number in [0, 1]'),
+])
+def test_bad_settings_name_the_setting(settings, message):
+  with pytest.raises(hier_composer.ConfigError, match='start_state') as error:
+    hier_composer.load('run', **settings)
+  assert message in str(error.value)
+
+
+def test_a_malformed_file_is_refused_in_one_line(tmp_path):
+  wrong_width = _write(tmp_path / 'wide.npz', np.zeros((3, 5)))
+  not_npz = tmp_path / 'text.npz'
+  not_npz.write_text('hello')
+  with_nan = _write(tmp_path / 'nan.npz', np.full((2, _NUM_JOINTS), np.nan))
+  for path, message in ((wrong_width, 'expected (n, 9)'), (not_npz, 'not a start-state file'),
+                        (with_nan, 'NaN')):
+    with pytest.raises(hier_composer.ConfigError, match='start_states=') as error:
+      hier_composer.load('run', start_states=str(path), start_state_probability=1.0)
+    assert message in str(error.value) and '\n' not in str(error.value)
+
+
+def test_harvested_states_restart_the_cheetah_where_the_policy_was(tmp_path):
+  qpos, qvel, upside_down = harvest_states.harvest(
+      'checkpoints/run.pt', 'obstacles', {'layout': 'random', 'time_limit': 5.0},
+      episodes=2, every=10, keep='all', seed=0)
+  assert len(qpos) == len(qvel) == len(upside_down) == 2 * 11  # steps 0, 10, ..., 100
+  qpos, qvel = np.array(qpos), np.array(qvel)
+  assert np.all(qpos[:, 0] == 0.0)
+  assert qvel[:, 0].max() > 2.0  # captured at speed, not only standing
+  path = _write(tmp_path / 'states.npz', qpos, qvel)
+  env = hier_composer.load('run', random_state=0, start_states=path,
+                           start_state_probability=1.0, reset_noise_scale=0.0)
+  env.reset()
+  joints = env.physics.bind(env.task.walker.all_joints)
+  matches = [i for i in range(len(qpos)) if np.allclose(joints.qpos, qpos[i])
+             and np.allclose(joints.qvel, qvel[i])]
+  assert matches
