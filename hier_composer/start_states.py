@@ -45,7 +45,7 @@ class StartStates:
 
   def to_bytes(self):
     buffer = io.BytesIO()
-    np.savez(buffer, qpos=self.qpos, qvel=self.qvel,
+    np.savez_compressed(buffer, qpos=self.qpos, qvel=self.qvel,
              sources=np.asarray(self.sources, dtype=str))
     return buffer.getvalue()
 

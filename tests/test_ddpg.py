@@ -29,8 +29,11 @@ class _RandomPolicy:
 def test_ddpg_learns_to_run_within_a_few_thousand_steps():
   torch.set_num_threads(1)
   env = hier_composer.load('run', random_state=0, time_limit=25.0)  # 500 steps
-  agent = _agent(env, random_steps=1_000, learning_starts=1_000)
-  _train(env, agent, 8_000)
+  # Small networks and batches with a larger step size: the same algorithm,
+  # a quarter of the suite time of the default sizes.
+  agent = _agent(env, random_steps=1_000, learning_starts=1_000, hidden_sizes=(64, 64),
+                 batch_size=64, actor_lr=1e-3, critic_lr=1e-3)
+  _train(env, agent, 4_000)
   def mean_return(policy):
     eval_env = hier_composer.load('run', random_state=100, time_limit=25.0)
     return np.mean(rollouts.evaluate(eval_env, policy, 3)['returns'])
