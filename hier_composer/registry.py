@@ -14,11 +14,15 @@ import numpy as np
 
 from hier_composer.arenas.blocks import BlockCourse
 from hier_composer.arenas.floor import Floor
+from hier_composer.arenas.gaps import Gaps
+from hier_composer.arenas.hurdles import Hurdles
 from hier_composer.arenas.rough import RoughGround
+from hier_composer.arenas.stairs import Stairs
 from hier_composer.environment import Environment
 from hier_composer.tasks.locomotion import Locomotion
 from hier_composer.tasks.locomotion import RewardWeights
 from hier_composer.tasks.obstacles import ObstacleCourse
+from hier_composer.tasks import terrain
 from hier_composer import start_states
 from hier_composer import validation as v
 from hier_composer.walkers.cheetah import Cheetah
@@ -97,6 +101,54 @@ TASK_DEFAULTS = {
     ),
 }
 
+# The terrain benchmark (issue: new terrains; tasks/terrain.py): one
+# observable of the features ahead, a dense or sparse reward.
+_TERRAIN_COMMON = dict(
+    _COMMON,
+    layout='train',
+    train_layout_seed=0,
+    max_obstacle_distance=20.0,
+    stuck_window=2.0,
+    stuck_distance=0.5,
+    near_block_distance=1.0,  # a flip this close to a feature is "near" one
+    features_ahead=2,         # features described in `terrain_ahead`
+    reward='dense',           # 'dense': v_x - 0.1|u|^2; 'sparse': +1 per feature
+)
+TASK_DEFAULTS.update({
+    # bisk's HalfCheetah Hurdles: 3-6 m apart, 0.1 m thick, tops 0.16-0.46 m.
+    'hurdles': dict(
+        _TERRAIN_COMMON,
+        num_blocks=130,          # ~600 m
+        first_block=(3.0, 5.0),
+        spacing=(3.0, 6.0),
+        block_height=(0.16, 0.46),
+        block_length=(0.1, 0.1),
+        shift=1.0),
+    # bisk's Gaps: platforms 0.5-2.5 m long, pits 0.2-0.7 m wide; touching
+    # the pit floor ends the episode.
+    'gaps': dict(
+        _TERRAIN_COMMON,
+        num_platforms=200,       # ~390 m
+        first_gap=(3.0, 5.0),
+        platform_length=(0.5, 2.5),
+        gap_width=(0.2, 0.7),
+        pit_depth=0.5,
+        shift=0.2,
+        pit_ends_episode=True,
+        pit_penalty=0.0),
+    # bisk's Stairs (0.2 m rise, 0.5-1.0 m treads), in flights of
+    # steps_per_flight up and as many down, flat ground between flights.
+    'stairs': dict(
+        _TERRAIN_COMMON,
+        num_flights=30,          # ~340 m
+        first_flight=(3.0, 5.0),
+        spacing=(3.0, 6.0),
+        steps_per_flight=5,
+        rise=0.2,
+        tread=(0.5, 1.0),
+        shift=1.0),
+})
+
 ALL_TASKS = tuple(TASK_DEFAULTS)
 
 _COMMON_RULES = dict(
@@ -129,6 +181,20 @@ _COURSE_RULES = dict(
     near_block_distance=v.NONNEGATIVE,
 )
 
+_TERRAIN_RULES = dict(
+    _COMMON_RULES,
+    layout=v.one_of(*LAYOUTS),
+    train_layout_seed=v.NONNEGATIVE_INT,
+    shift=v.NONNEGATIVE,
+    max_obstacle_distance=v.POSITIVE,
+    stuck_window=v.POSITIVE,
+    stuck_distance=v.NONNEGATIVE,
+    near_block_distance=v.NONNEGATIVE,
+    features_ahead=v.POSITIVE_INT,
+    reward=v.one_of(*terrain.REWARDS),
+)
+_POSITIVE_RANGE = v.range_up_to(positive=True)
+
 # What each setting accepts (hier_composer.validation); `load` checks every
 # keyword against these before building anything.
 TASK_RULES = {
@@ -137,6 +203,19 @@ TASK_RULES = {
     'jump_far': _COMMON_RULES,
     'obstacles': _COURSE_RULES,
     'rough': _COURSE_RULES,
+    'hurdles': dict(_TERRAIN_RULES, num_blocks=v.NONNEGATIVE_INT,
+                    first_block=v.NONNEGATIVE_RANGE, spacing=v.NONNEGATIVE_RANGE,
+                    block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
+                    block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True)),
+    'gaps': dict(_TERRAIN_RULES, num_platforms=v.NONNEGATIVE_INT,
+                 first_gap=v.NONNEGATIVE_RANGE,
+                 platform_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+                 gap_width=_POSITIVE_RANGE, pit_depth=v.POSITIVE,
+                 pit_ends_episode=v.BOOLEAN, pit_penalty=v.NONNEGATIVE),
+    'stairs': dict(_TERRAIN_RULES, num_flights=v.NONNEGATIVE_INT,
+                   first_flight=v.NONNEGATIVE_RANGE, spacing=v.NONNEGATIVE_RANGE,
+                   steps_per_flight=v.POSITIVE_INT, rise=v.POSITIVE,
+                   tread=v.range_up_to(MAX_BLOCK_LENGTH, positive=True)),
 }
 
 
@@ -169,26 +248,68 @@ def _variation(value, name):
   return low if low == high else distributions.Uniform(low, high)
 
 
-# The tasks run over a course of features (ObstacleCourse), and its arena.
-COURSE_ARENAS = {'obstacles': BlockCourse, 'rough': RoughGround}
+def _high(value):
+  """The largest value a number or (low, high) range can take."""
+  return float(np.max(value))
 
 
-def _build_arena(task_name, settings):
-  if task_name not in COURSE_ARENAS:
-    return Floor()
+def _layout_args(settings):
+  """The layout keywords every course arena takes."""
   layout = settings['layout']
   shift = float(settings['shift']) if layout == 'shifted' else 0.0
-  num_blocks = settings['num_blocks']
-  return COURSE_ARENAS[task_name](
-      num_blocks=int(num_blocks),
-      first_block=_variation(settings['first_block'], 'first_block'),
-      spacing=_variation(settings['spacing'], 'spacing'),
-      height=_variation(settings['block_height'], 'block_height'),
-      length=_variation(settings['block_length'], 'block_length'),
+  return dict(
       shift=distributions.Uniform(-shift, shift) if shift else 0.0,
-      layout_seed=None if layout == 'random' else settings['train_layout_seed'],
-      max_blocks=max(int(num_blocks), 1),
-      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH)
+      layout_seed=None if layout == 'random' else settings['train_layout_seed'])
+
+
+def _block_arena(arena_class):
+  def build(settings):
+    num_blocks = int(settings['num_blocks'])
+    return arena_class(
+        num_blocks=num_blocks,
+        first_block=_variation(settings['first_block'], 'first_block'),
+        spacing=_variation(settings['spacing'], 'spacing'),
+        height=_variation(settings['block_height'], 'block_height'),
+        length=_variation(settings['block_length'], 'block_length'),
+        max_blocks=max(num_blocks, 1),
+        max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH,
+        **_layout_args(settings))
+  return build
+
+
+def _gaps_arena(settings):
+  return Gaps(
+      num_platforms=int(settings['num_platforms']),
+      first_gap=_variation(settings['first_gap'], 'first_gap'),
+      platform_length=_variation(settings['platform_length'], 'platform_length'),
+      gap_width=_variation(settings['gap_width'], 'gap_width'),
+      pit_depth=float(settings['pit_depth']),
+      max_platform_length=_high(settings['platform_length']),
+      max_first_gap=_high(settings['first_gap']), **_layout_args(settings))
+
+
+def _stairs_arena(settings):
+  return Stairs(
+      num_flights=int(settings['num_flights']),
+      first_flight=_variation(settings['first_flight'], 'first_flight'),
+      spacing=_variation(settings['spacing'], 'spacing'),
+      steps_per_flight=int(settings['steps_per_flight']),
+      rise=float(settings['rise']),
+      tread=_variation(settings['tread'], 'tread'),
+      max_tread=_high(settings['tread']), **_layout_args(settings))
+
+
+# The tasks that run over a course of features, and how their arena is built.
+COURSE_ARENAS = {
+    'obstacles': _block_arena(BlockCourse),
+    'rough': _block_arena(RoughGround),
+    'hurdles': _block_arena(Hurdles),
+    'gaps': _gaps_arena,
+    'stairs': _stairs_arena,
+}
+TERRAIN_TASKS = ('hurdles', 'gaps', 'stairs')
+
+
 def load(task_name, **kwargs):
   """Builds `task_name`'s `composer.Environment` (a `dm_env.Environment`).
 
@@ -222,16 +343,24 @@ def load(task_name, **kwargs):
   if settings['start_states']:
     task_kwargs['start_states'] = start_states.read(
         settings['start_states'], num_joints=len(walker.all_joints))
-  arena = _build_arena(task_name, settings)
-  if task_name in COURSE_ARENAS:
-    task = ObstacleCourse(
-        walker, arena,
+  if task_name not in COURSE_ARENAS:
+    task = Locomotion(walker, Floor(), **task_kwargs)
+  else:
+    course_kwargs = dict(
+        task_kwargs,
         max_obstacle_distance=settings['max_obstacle_distance'],
         stuck_window=settings['stuck_window'],
         stuck_distance=settings['stuck_distance'],
-        near_block_distance=settings['near_block_distance'], **task_kwargs)
-  else:
-    task = Locomotion(walker, arena, **task_kwargs)
+        near_block_distance=settings['near_block_distance'])
+    arena = COURSE_ARENAS[task_name](settings)
+    if task_name in TERRAIN_TASKS:
+      task = terrain.TerrainCourse(
+          walker, arena, features_ahead=settings['features_ahead'],
+          reward=settings['reward'],
+          pit_ends_episode=settings.get('pit_ends_episode', False),
+          pit_penalty=settings.get('pit_penalty', 0.0), **course_kwargs)
+    else:
+      task = ObstacleCourse(walker, arena, **course_kwargs)
   # Composer compares the accumulated physics time with the limit: stop half
   # a physics step early so float round-off cannot add one control step.
   return Environment(

@@ -6,7 +6,8 @@ import hier_composer
 
 
 def test_every_task_loads_and_is_listed():
-  assert set(hier_composer.ALL_TASKS) == {'run', 'jump_high', 'jump_far', 'obstacles', 'rough'}
+  assert set(hier_composer.ALL_TASKS) == {'run', 'jump_high', 'jump_far', 'obstacles', 'rough',
+                                          'hurdles', 'gaps', 'stairs'}
   for name in hier_composer.ALL_TASKS:
     hier_composer.load(name, random_state=0).reset()
 
@@ -36,6 +37,11 @@ def test_every_task_loads_and_is_listed():
      r"random_state='abc': expected None, an integer >= 0 or a numpy RandomState"),
     (lambda: hier_composer.load('run', control_timestep=0.0), r'control_timestep=0.0'),
     (lambda: hier_composer.load('run', control_timestep=0.015), r'divisible|multiple|control_timestep'),
+    (lambda: hier_composer.load('hurdles', reward='shaped'),
+     r"hurdles.reward='shaped': expected one of \['dense', 'sparse'\]"),
+    (lambda: hier_composer.load('gaps', gap_width=(0.0, 0.5)), r'gaps.gap_width=\(0.0, 0.5\)'),
+    (lambda: hier_composer.load('stairs', steps_per_flight=0), r'stairs.steps_per_flight=0'),
+    (lambda: hier_composer.load('stairs', tread=(0.5, 9.0)), r'stairs.tread=\(0.5, 9.0\): .*<= 4'),
 ])
 def test_bad_arguments_raise_clear_errors(call, message):
   with pytest.raises(hier_composer.ConfigError, match=message) as raised:

@@ -8,6 +8,7 @@ import pytest
 
 import hier_composer
 from hier_composer.arenas.blocks import Layout
+from hier_composer.registry import TERRAIN_TASKS
 
 PROPRIO = {'walker/joints_pos': (6,), 'walker/joints_vel': (6,),
            'walker/torso_height': (1,), 'walker/torso_pitch': (1,),
@@ -29,6 +30,9 @@ TestJumpHighConformance = _conformance_case('jump_high')
 TestJumpFarConformance = _conformance_case('jump_far')
 TestObstaclesConformance = _conformance_case('obstacles')
 TestRoughConformance = _conformance_case('rough')
+TestHurdlesConformance = _conformance_case('hurdles')
+TestGapsConformance = _conformance_case('gaps')
+TestStairsConformance = _conformance_case('stairs')
 
 
 @pytest.mark.parametrize('task_name', hier_composer.ALL_TASKS)
@@ -37,6 +41,8 @@ def test_specs(task_name):
   expected = dict(PROPRIO)
   if task_name in ('obstacles', 'rough'):
     expected.update(obstacle_distance=(1,), obstacle_height=(1,))
+  if task_name in TERRAIN_TASKS:
+    expected.update(terrain_ahead=(15,))  # ground, then 2 x (3 numbers + 4 kinds)
   spec = env.observation_spec()
   assert {k: v.shape for k, v in spec.items()} == expected
   obs = env.reset().observation

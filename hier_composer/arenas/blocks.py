@@ -7,6 +7,10 @@ the model (a recompile costs 50-90 ms here; moving the pool well under 1 ms).
 A block may be drawn smaller than the compiled size, never larger: MuJoCo's
 collision bounds are computed at compile time.
 Unused blocks are parked far behind the start, invisible and collision-free.
+
+The blocks are also the course's features, what a task observes ahead and
+counts as cleared (`features`); arenas whose features are not their geoms
+(the pits between the platforms of `Gaps`) override it, and `ground_height`.
 """
 
 import dataclasses
@@ -35,13 +39,30 @@ class Layout:
   def num_blocks(self):
     return len(self.front)
 
+  def covering(self, x):
+    """Mask of the entries whose [front, back] holds x."""
+    return (self.front <= x) & (x <= self.back)
+
+
+def keep_apart(front, length, min_spacing, start=0.0):
+  """Moves fronts forward, in order, so that each entry starts at least
+  `min_spacing` past the previous one's back and past `start` (the start
+  line). Shifts may then not reorder or overlap entries, nor crowd the
+  start."""
+  front = np.array(front, dtype=float)
+  previous_back = float(start)
+  for i in range(len(front)):
+    front[i] = max(front[i], previous_back + min_spacing)
+    previous_back = front[i] + length[i]
+  return front
+
 
 def _parked_x(indices, max_length):
   """Where unused blocks wait: far behind the start, apart from each other."""
   return _PARK_X - 2 * max_length * np.asarray(indices)
 
 
-def _per_block(value, num_blocks, random_state):
+def per_block(value, num_blocks, random_state):
   """Evaluates a number or a `Variation` once per block."""
   values = variation.evaluate(
       value, initial_value=np.zeros(num_blocks), random_state=random_state)
@@ -73,12 +94,15 @@ class BlockCourse(Floor):
     max_blocks: size of the geom pool compiled into the model.
     max_height, max_length: the pool's compiled size; draws above it are an
       error.
+    base_z: height of the blocks' bottom faces (and of the floor plane).
   """
+
+  FEATURE_KIND = 'block'
 
   def _build(self, num_blocks=60, first_block=6.0, spacing=9.0, height=0.25,
              length=1.0, shift=0.0, layout_seed=None, min_spacing=2.0,
              max_blocks=64, max_height=1.0, max_length=4.0, width=0.8,
-             name='block_course'):
+             base_z=0.0, name='block_course'):
     self._params = dict(num_blocks=num_blocks, first_block=first_block,
                         spacing=spacing, height=height, length=length,
                         shift=shift)
@@ -88,9 +112,10 @@ class BlockCourse(Floor):
     self._max_height = float(max_height)
     self._max_length = float(max_length)
     self._width = float(width)
+    self._base_z = float(base_z)
     # Upper bound on the course's extent, for the rendered floor.
     ground_length = max_blocks * (max_length + 20.0) + 50.0
-    super()._build(name=name, ground_length=ground_length)
+    super()._build(name=name, ground_length=ground_length, ground_z=base_z)
     # One body per block: MuJoCo's midphase keeps a bounding volume per body,
     # computed at compile time in the body's frame, so blocks are moved by
     # their body and only shrink below the compiled size, never grow past it.
@@ -113,12 +138,42 @@ class BlockCourse(Floor):
 
   @property
   def layout(self):
+    """This episode's blocks (the geom pool's placement)."""
     return self._layout
+
+  @property
+  def features(self):
+    """What a task observes ahead and counts as cleared: the blocks."""
+    return self._layout
+
+  @property
+  def pit_floor(self):
+    """The geom whose touch means a fall into a pit; None: no pits."""
+    return None
+
+  def ground_height(self, x):
+    """Height of the ground at x: the top of the highest block over it."""
+    over = self._layout.covering(x)
+    return float(self._layout.height[over].max()) if np.any(over) else 0.0
+
+  def base_random_state(self, random_state):
+    """Where the base layout is drawn from: the fixed layout seed's own
+    random state if set (the same course every episode), else the
+    environment's."""
+    return (np.random.RandomState(self._layout_seed)
+            if self._layout_seed is not None else random_state)
+
+  def check_sizes(self, height, length):
+    for label, values, limit in (('height', height, self._max_height),
+                                 ('length', length, self._max_length)):
+      if np.any(values <= 0) or np.any(values > limit):
+        raise ValueError(f'block {label} drawn as {values.min():.3g}..'
+                         f'{values.max():.3g}: expected in (0, {limit}] '
+                         f'(max_{label} of the compiled pool)')
 
   def draw_layout(self, random_state):
     """Samples a layout: the base course, then the per-block shift."""
-    base_random_state = (np.random.RandomState(self._layout_seed)
-                         if self._layout_seed is not None else random_state)
+    base_random_state = self.base_random_state(random_state)
     num_blocks = int(variation.evaluate(
         self._params['num_blocks'], random_state=base_random_state))
     if not 0 <= num_blocks <= self._max_blocks:
@@ -126,25 +181,16 @@ class BlockCourse(Floor):
                        '(the pool size max_blocks)')
     first = float(variation.evaluate(
         self._params['first_block'], random_state=base_random_state))
-    spacing = _per_block(self._params['spacing'], num_blocks, base_random_state)
-    height = _per_block(self._params['height'], num_blocks, base_random_state)
-    length = _per_block(self._params['length'], num_blocks, base_random_state)
-    for label, values, limit in (('height', height, self._max_height),
-                                 ('length', length, self._max_length)):
-      if np.any(values <= 0) or np.any(values > limit):
-        raise ValueError(f'block {label} drawn as {values.min():.3g}..'
-                         f'{values.max():.3g}: expected in (0, {limit}] '
-                         f'(max_{label} of the compiled pool)')
+    spacing = per_block(self._params['spacing'], num_blocks, base_random_state)
+    height = per_block(self._params['height'], num_blocks, base_random_state)
+    length = per_block(self._params['length'], num_blocks, base_random_state)
+    self.check_sizes(height, length)
     # Front faces: first block, then back face + free ground, cumulatively.
     front = first + np.concatenate(
         [[0.0], np.cumsum(length[:-1] + np.maximum(spacing[1:], 0.0))])
-    front = front[:num_blocks] + _per_block(
+    front = front[:num_blocks] + per_block(
         self._params['shift'], num_blocks, random_state)
-    # Shifts may not reorder or overlap blocks, nor crowd the start.
-    previous_back = 0.0  # the start line
-    for i in range(num_blocks):
-      front[i] = max(front[i], previous_back + self._min_spacing)
-      previous_back = front[i] + length[i]
+    front = keep_apart(front, length, self._min_spacing)
     return Layout(front=front, length=length, height=height)
 
   def regenerate(self, physics, random_state):
@@ -163,6 +209,7 @@ class BlockCourse(Floor):
     size[:n, 0] = layout.length / 2
     size[:n, 2] = layout.height / 2
     body_pos = np.zeros((self._max_blocks, 3))
+    body_pos[:, 2] = self._base_z
     body_pos[:n, 0] = layout.front + layout.length / 2
     body_pos[n:, 0] = _parked_x(np.arange(self._max_blocks - n), self._max_length)
     geom_pos = np.zeros((self._max_blocks, 3))

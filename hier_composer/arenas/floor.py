@@ -16,7 +16,7 @@ class Floor(composer.Arena):
   same actions give different trajectories, so they are reset here.
   """
 
-  def _build(self, name='floor', ground_length=None):
+  def _build(self, name='floor', ground_length=None, ground_z=0.0):
     super()._build(name=name)
     self._mjcf_root.option.set_attributes(
         cone='pyramidal', noslip_iterations=0, noslip_tolerance=None)
@@ -39,9 +39,14 @@ class Floor(composer.Arena):
         'material', name='grid', texture=grid, texrepeat=(1, 1),
         texuniform=True, reflectance=0.2)
     pos, size = list(_GROUND_POS), list(_GROUND_SIZE)
+    pos[2] = ground_z
     if ground_length is not None:
       size[0] = ground_length / 2 + 2.0
       pos[0] = ground_length / 2
     self._ground = self._mjcf_root.worldbody.add(
         'geom', name='ground', type='plane', conaffinity=1, pos=pos,
         size=size, material=material)
+
+  @property
+  def ground_geom(self):
+    return self._ground

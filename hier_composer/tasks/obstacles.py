@@ -55,10 +55,10 @@ class ObstacleCourse(Locomotion):
     return self._locate(self.torso_com_x(physics))[0]
 
   def _locate(self, x):
-    """For a torso at x, from one search of the layout: the nearest
-    obstacle (as above), and the distance to the closest block ahead or
-    behind (0 over one; inf without blocks)."""
-    layout = self._arena.layout
+    """For a torso at x, from one search of the arena's features: the
+    nearest obstacle (as above), and the distance to the closest feature
+    ahead or behind (0 over one; inf without features)."""
+    layout = self._arena.features
     i = int(np.searchsorted(layout.back, x, side='right'))  # the block ahead or below
     behind = x - layout.back[i - 1] if i > 0 else np.inf
     if i == layout.num_blocks:
@@ -87,16 +87,13 @@ class ObstacleCourse(Locomotion):
     self._flips_near_block += near and self.flips > flips
 
   def ground_height(self, physics):
-    """The top of the block under the torso's center of mass, else 0."""
-    layout = self._arena.layout
-    x = self.torso_com_x(physics)
-    over = (layout.front <= x) & (x <= layout.back)
-    return float(layout.height[over].max()) if np.any(over) else 0.0
+    """The arena's ground under the torso's center of mass (a block's top,
+    a pit's floor, else 0)."""
+    return self._arena.ground_height(self.torso_com_x(physics))
 
   def is_over_block(self, physics):
-    layout = self._arena.layout
-    x = self.torso_com_x(physics)
-    return bool(np.any((layout.front <= x) & (x <= layout.back)))
+    """Over one of the arena's features (a block, a step, a pit)."""
+    return bool(np.any(self._arena.features.covering(self.torso_com_x(physics))))
 
   def is_stuck_on_block(self, physics):
     """Over a block and (nearly) no progress within the last stuck_window."""
@@ -104,10 +101,13 @@ class ObstacleCourse(Locomotion):
     progress = self._recent_x[-1] - self._recent_x[0]
     return full and progress < self._stuck_distance and self.is_over_block(physics)
 
+  def features_cleared(self, physics):
+    """The arena's features wholly behind the torso's center of mass."""
+    return int(np.sum(self._arena.features.back < self.torso_com_x(physics)))
+
   def episode_metrics(self, physics):
     metrics = super().episode_metrics(physics)
-    metrics['blocks_cleared'] = int(
-        np.sum(self._arena.layout.back < self.torso_com_x(physics)))
+    metrics['blocks_cleared'] = self.features_cleared(physics)
     metrics['stuck_on_block'] = self.is_stuck_on_block(physics)
     metrics['flips_near_block'] = self._flips_near_block
     metrics['near_block_fraction'] = self._steps_near_block / max(self._gait['steps'], 1)

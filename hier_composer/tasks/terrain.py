@@ -1,0 +1,121 @@
+"""Terrain courses, the benchmark's tasks: hurdles, gaps and stairs.
+
+An `ObstacleCourse` over any course arena, with what a benchmark needs
+beside it:
+
+- one observable, `terrain_ahead`: the height of the ground under the
+  torso, then for each of the next `features_ahead` features whose front is
+  ahead of the torso its distance, its height relative to that ground (a
+  pit's is negative), its length along x and its kind (one-hot over
+  `KINDS`); past the last feature, the distance reads
+  `max_obstacle_distance` and the rest 0;
+- two rewards: `dense`, the report's v_x - 0.1|u|^2, and `sparse`, bisk's
+  +1 per feature cleared (each counted once);
+- pits: on an arena with a pit floor (`Gaps`), touching it ends the
+  episode if `pit_ends_episode`, with reward -`pit_penalty` for that step;
+- the course's metrics under the terrain's names: features cleared, stuck
+  on a feature, flips near one, fell in a gap.
+"""
+
+import collections
+
+from dm_control.composer.observation import observable
+import numpy as np
+
+from hier_composer.tasks.obstacles import ObstacleCourse
+
+KINDS = ('block', 'hurdle', 'step', 'gap')
+REWARDS = ('dense', 'sparse')
+_PER_FEATURE = 3 + len(KINDS)  # distance, relative height, length, kind
+
+
+class TerrainCourse(ObstacleCourse):
+  """Forward progress over a terrain; see the module docstring."""
+
+  def __init__(self, walker, arena, features_ahead=2, reward='dense',
+               pit_ends_episode=True, pit_penalty=0.0, **kwargs):
+    if reward not in REWARDS:
+      raise ValueError(f'reward={reward!r}: expected one of {REWARDS}')
+    super().__init__(walker, arena, **kwargs)
+    self._features_ahead = int(features_ahead)
+    self._sparse = reward == 'sparse'
+    self._pit_ends_episode = bool(pit_ends_episode)
+    self._pit_penalty = float(pit_penalty)
+    self._kind = np.eye(len(KINDS))[KINDS.index(arena.FEATURE_KIND)]
+    self._ahead = np.zeros(1 + self._features_ahead * _PER_FEATURE)
+    self._cleared = 0
+    self._in_pit = False
+    self._terrain_observables = collections.OrderedDict(
+        terrain_ahead=observable.Generic(lambda _: self._ahead))
+    self._terrain_observables['terrain_ahead'].enabled = True
+
+  @property
+  def task_observables(self):
+    return self._terrain_observables
+
+  def after_compile(self, physics, random_state):
+    super().after_compile(physics, random_state)
+    floor = self._arena.pit_floor
+    self._pit_floor_id = None if floor is None else int(physics.bind(floor).element_id)
+
+  def terrain_ahead(self, physics):
+    """The `terrain_ahead` observation for the torso's current position."""
+    x = self.torso_com_x(physics)
+    features = self._arena.features
+    ground = self._arena.ground_height(x)
+    ahead = np.zeros_like(self._ahead)
+    ahead[0] = ground
+    first = int(np.searchsorted(features.front, x, side='right'))
+    for j in range(self._features_ahead):
+      row = 1 + j * _PER_FEATURE
+      i = first + j
+      if i >= features.num_blocks:
+        ahead[row] = self._max_obstacle_distance
+        continue
+      ahead[row] = min(features.front[i] - x, self._max_obstacle_distance)
+      ahead[row + 1] = features.height[i] - ground
+      ahead[row + 2] = features.length[i]
+      ahead[row + 3:row + _PER_FEATURE] = self._kind
+    return ahead
+
+  def touches_pit_floor(self, physics):
+    if self._pit_floor_id is None:
+      return False
+    contact = physics.data.contact
+    return bool(np.any(contact.geom1 == self._pit_floor_id)
+                or np.any(contact.geom2 == self._pit_floor_id))
+
+  def initialize_episode(self, physics, random_state):
+    super().initialize_episode(physics, random_state)
+    self._ahead = self.terrain_ahead(physics)
+    self._cleared = self.features_cleared(physics)
+    self._in_pit = False
+
+  def after_step(self, physics, random_state):
+    super().after_step(physics, random_state)
+    self._ahead = self.terrain_ahead(physics)
+    cleared = self.features_cleared(physics)
+    newly_cleared = max(cleared - self._cleared, 0)
+    self._cleared = max(cleared, self._cleared)
+    if self._sparse and not self._fallen:
+      self._reward = float(newly_cleared)
+    if self._pit_ends_episode and self.touches_pit_floor(physics):
+      self._in_pit = True
+      self._reward = -self._pit_penalty
+
+  def should_terminate_episode(self, physics):
+    return super().should_terminate_episode(physics) or self._in_pit
+
+  def get_discount(self, physics):
+    return 0.0 if self._in_pit else super().get_discount(physics)
+
+  def episode_metrics(self, physics):
+    """The course's metrics under the terrain's names, and fell_in_gap."""
+    metrics = super().episode_metrics(physics)
+    for course_name, name in (('blocks_cleared', 'features_cleared'),
+                              ('stuck_on_block', 'stuck'),
+                              ('flips_near_block', 'flips_near_feature'),
+                              ('near_block_fraction', 'near_feature_fraction')):
+      metrics[name] = metrics.pop(course_name)
+    metrics['fell_in_gap'] = self._in_pit
+    return metrics

@@ -1,0 +1,129 @@
+"""The terrain benchmark's tasks: layouts, the terrain_ahead observation,
+the sparse reward, pits and the metrics (tasks/terrain.py, arenas/)."""
+
+import numpy as np
+import pytest
+
+import hier_composer
+from hier_composer.registry import TERRAIN_TASKS
+from hier_composer.tasks import terrain
+
+
+def _reset(task_name, **settings):
+  env = hier_composer.load(task_name, random_state=0, **settings)
+  env.reset()
+  return env
+
+
+def _place(env, com_x, lift=0.0):
+  """Moves the cheetah so that its torso's center of mass is at com_x."""
+  physics = env.physics
+  physics.data.qpos[0] += com_x - float(env.task.walker.torso_com(physics)[0])
+  physics.data.qpos[1] += lift
+  physics.forward()
+
+
+@pytest.mark.parametrize('task_name', TERRAIN_TASKS)
+def test_layouts_are_fixed_shifted_or_random_like_the_block_course(task_name):
+  def features(layout, seed):
+    env = hier_composer.load(task_name, layout=layout, random_state=seed)
+    env.reset()
+    f = env.task.arena.features
+    return np.stack([f.front, f.length, f.height])
+  train = features('train', 1)
+  np.testing.assert_array_equal(train, features('train', 2))
+  shifted = features('shifted', 1)
+  assert not np.array_equal(shifted[0], train[0])
+  assert not np.array_equal(features('random', 1), features('random', 2))
+  np.testing.assert_array_equal(features('random', 3), features('random', 3))
+  # Features are in order, do not overlap, and the course outlasts a fast runner.
+  for f in (train, shifted):
+    assert np.all(np.diff(f[0]) > 0)
+    assert np.all(f[0][1:] >= f[0][:-1] + f[1][:-1] - 1e-9)
+  assert train[0][-1] > 300.0
+
+
+def test_hurdles_and_stairs_geometry():
+  hurdles = _reset('hurdles').task.arena.features
+  assert np.all(hurdles.length == 0.1)
+  assert np.all((hurdles.height >= 0.16) & (hurdles.height <= 0.46))
+  gaps = hurdles.front[1:] - hurdles.back[:-1]
+  assert gaps.min() >= 3.0 - 1e-9 and gaps.max() <= 6.0 + 1e-9
+  steps = _reset('stairs').task.arena.features
+  np.testing.assert_allclose(steps.height[:9], 0.2 * np.array([1, 2, 3, 4, 5, 4, 3, 2, 1]))
+  np.testing.assert_allclose(steps.front[1:9], steps.back[:8])  # a flight's steps touch
+  assert np.all((steps.length >= 0.5) & (steps.length <= 1.0))
+
+
+def test_gaps_platforms_pits_and_ground_height():
+  env = _reset('gaps')
+  arena = env.task.arena
+  platforms, pits = arena.layout, arena.features
+  assert platforms.front[0] < 0 < platforms.back[0]   # the start platform
+  np.testing.assert_allclose(pits.front, platforms.back[:-1])
+  assert np.all((pits.length >= 0.2 - 1e-9) & (pits.length <= 0.7 + 1e-9))
+  assert np.all(pits.height == -0.5)
+  middle = pits.front[0] + pits.length[0] / 2
+  assert arena.ground_height(middle) == -0.5
+  assert arena.ground_height(platforms.front[1] + 0.01) == 0.0
+
+
+def test_terrain_ahead_describes_the_next_two_features():
+  env = _reset('stairs')
+  steps = env.task.arena.features
+  _place(env, steps.front[0] + 0.05, lift=0.2)   # on the first step
+  ahead = env.task.terrain_ahead(env.physics)
+  kind = np.eye(4)[terrain.KINDS.index('step')]
+  assert ahead[0] == pytest.approx(0.2)           # the ground under the torso
+  np.testing.assert_allclose(ahead[1:4], [steps.front[1] - (steps.front[0] + 0.05),
+                                          0.2, steps.length[1]])   # one step up
+  np.testing.assert_array_equal(ahead[4:8], kind)
+  assert ahead[9] == pytest.approx(0.4)           # two steps up
+  _place(env, steps.back[-1] + 1.0)               # past the last step
+  ahead = env.task.terrain_ahead(env.physics)
+  assert ahead[1] == 20.0 and not np.any(ahead[2:8]) and ahead[8] == 20.0
+
+
+def test_sparse_reward_pays_once_per_feature_cleared():
+  env = _reset('hurdles', reward='sparse')
+  hurdles = env.task.arena.features
+  _place(env, hurdles.back[0] + 0.3, lift=0.5)   # just past the first hurdle
+  assert env.step(np.zeros(6)).reward == 1.0
+  assert env.step(np.zeros(6)).reward == 0.0
+  _place(env, hurdles.front[0] - 0.5, lift=0.5)   # back before it, and past it again
+  env.step(np.zeros(6))
+  _place(env, hurdles.back[0] + 0.3, lift=0.5)
+  assert env.step(np.zeros(6)).reward == 0.0
+  dense = _reset('hurdles')
+  assert dense.step(np.zeros(6)).reward != pytest.approx(0.0)
+
+
+def test_touching_a_pit_floor_ends_the_episode_when_asked():
+  for ends in (True, False):
+    # Pits wider than the cheetah is long, so that it drops into one.
+    env = _reset('gaps', pit_ends_episode=ends, pit_penalty=1.0, gap_width=(1.5, 1.5))
+    pits = env.task.arena.features
+    _place(env, pits.front[0] + pits.length[0] / 2)
+    last = None
+    for _ in range(20):
+      timestep = env.step(np.zeros(6))
+      if timestep.last():
+        last = timestep
+        break
+    if ends:
+      assert last is not None and last.reward == -1.0 and last.discount == 0.0
+      assert env.episode_metrics()['fell_in_gap']
+    else:
+      assert last is None and not env.episode_metrics()['fell_in_gap']
+
+
+def test_metrics_use_the_terrain_names():
+  env = _reset('hurdles')
+  hurdles = env.task.arena.features
+  _place(env, hurdles.back[2] + 0.5, lift=0.3)
+  env.step(np.zeros(6))
+  metrics = env.episode_metrics()
+  assert metrics['features_cleared'] == 3
+  for key in ('stuck', 'flips_near_feature', 'near_feature_fraction', 'fell_in_gap'):
+    assert key in metrics
+  assert 'blocks_cleared' not in metrics
