@@ -78,9 +78,11 @@ def main():
     substeps = 5 if name.endswith('@0.05s') else 1
     print(f'{name:28s} {rate:12.0f} {rate * substeps:12.0f} '
           f'{rate * substeps / suite_rate:8.2f}')
-  for name in ('run @0.05s', 'obstacles @0.05s', 'obstacles @0.01s'):
-    print(f'reset {name}: {_reset_ms(envs[name], args.resets):.2f} ms '
-          '(a new layout each reset for obstacles)')
+  for name, defaults in hier_composer.TASK_DEFAULTS.items():
+    course = 'layout' in defaults
+    env = hier_composer.load(name, random_state=0, **({'layout': 'random'} if course else {}))
+    print(f'reset {name}: {_reset_ms(env, args.resets):.2f} ms'
+          + (' (a new random layout each reset)' if course else ''))
   print(f'(median of {args.repeats} repeats of {args.steps} random-action steps; '
         '"x suite" compares physics steps/s)')
 

@@ -146,15 +146,22 @@ class BlockCourse(Floor):
     """What a task observes ahead and counts as cleared: the blocks."""
     return self._layout
 
-  @property
-  def pit_floor(self):
-    """The geom whose touch means a fall into a pit; None: no pits."""
-    return None
+  def touches_pit_floor(self, physics):
+    """Whether the walker touches the floor of a pit: never, without pits."""
+    del physics
+    return False
 
   def ground_height(self, x):
-    """Height of the ground at x: the top of the highest block over it."""
-    over = self._layout.covering(x)
-    return float(self._layout.height[over].max()) if np.any(over) else 0.0
+    """Height of the ground at x: the top of the highest block over it.
+    Blocks are sorted and never overlap (touching ones make steps), so at
+    most the last two starting before x can hold it."""
+    layout = self._layout
+    i = int(np.searchsorted(layout.front, x, side='right'))
+    height = 0.0
+    for j in (i - 1, i - 2):
+      if j >= 0 and layout.back[j] >= x:
+        height = max(height, float(layout.height[j]))
+    return height
 
   def base_random_state(self, random_state):
     """Where the base layout is drawn from: the fixed layout seed's own

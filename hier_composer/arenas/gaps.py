@@ -49,6 +49,10 @@ class Gaps(BlockCourse):
                    max_height=self._pit_depth,
                    max_length=max(max_platform_length, start_back + max_first_gap),
                    width=width, base_z=-self._pit_depth, name=name)
+    # Counts the floor's contacts inside mj_step, cheaper than a scan of
+    # the contact list from Python on every control step.
+    self._pit_floor_touches = self._mjcf_root.sensor.add(
+        'contact', name='pit_floor_touches', geom1=self.ground_geom, num=1, data='found')
 
   @property
   def features(self):
@@ -56,13 +60,22 @@ class Gaps(BlockCourse):
     the floor's height below the platforms."""
     return self._features
 
-  @property
-  def pit_floor(self):
-    return self.ground_geom
+  def after_compile(self, physics, random_state):
+    super().after_compile(physics, random_state)
+    sensor_id = int(physics.bind(self._pit_floor_touches).element_id)
+    self._touches_address = int(physics.model.sensor_adr[sensor_id])
+
+  def touches_pit_floor(self, physics):
+    """Whether anything (the cheetah: the platforms are static) touches
+    the pits' floor."""
+    return physics.data.sensordata[self._touches_address] > 0
 
   def ground_height(self, x):
     """0 on a platform, -pit_depth over a pit (and behind the start)."""
-    return 0.0 if np.any(self.layout.covering(x)) else -self._pit_depth
+    platforms = self.layout
+    i = int(np.searchsorted(platforms.front, x, side='right')) - 1
+    on_platform = i >= 0 and platforms.back[i] >= x
+    return 0.0 if on_platform else -self._pit_depth
 
   def draw_layout(self, random_state):
     base_random_state = self.base_random_state(random_state)

@@ -102,8 +102,9 @@ class ObstacleCourse(Locomotion):
     return full and progress < self._stuck_distance and self.is_over_block(physics)
 
   def features_cleared(self, physics):
-    """The arena's features wholly behind the torso's center of mass."""
-    return int(np.sum(self._arena.features.back < self.torso_com_x(physics)))
+    """The arena's features wholly behind the torso's center of mass (they
+    are sorted and never overlap, so their backs are sorted too)."""
+    return int(np.searchsorted(self._arena.features.back, self.torso_com_x(physics)))
 
   def episode_metrics(self, physics):
     metrics = super().episode_metrics(physics)

@@ -33,15 +33,17 @@ class TerrainCourse(ObstacleCourse):
   """Forward progress over a terrain; see the module docstring."""
 
   def __init__(self, walker, arena, features_ahead=2, reward='dense',
-               pit_ends_episode=True, pit_penalty=0.0, **kwargs):
+               pit_ends_episode=True, pit_penalty=0.0, max_obstacle_distance=20.0,
+               **kwargs):
     if reward not in REWARDS:
       raise ValueError(f'reward={reward!r}: expected one of {REWARDS}')
-    super().__init__(walker, arena, **kwargs)
+    super().__init__(walker, arena, max_obstacle_distance=max_obstacle_distance, **kwargs)
     self._features_ahead = int(features_ahead)
     self._sparse = reward == 'sparse'
     self._pit_ends_episode = bool(pit_ends_episode)
     self._pit_penalty = float(pit_penalty)
-    self._kind = np.eye(len(KINDS))[KINDS.index(arena.FEATURE_KIND)]
+    self._kind = [float(kind == arena.FEATURE_KIND) for kind in KINDS]
+    self._no_feature = [float(max_obstacle_distance)] + [0.0] * (_PER_FEATURE - 1)
     self._ahead = np.zeros(1 + self._features_ahead * _PER_FEATURE)
     self._cleared = 0
     self._in_pit = False
@@ -53,37 +55,22 @@ class TerrainCourse(ObstacleCourse):
   def task_observables(self):
     return self._terrain_observables
 
-  def after_compile(self, physics, random_state):
-    super().after_compile(physics, random_state)
-    floor = self._arena.pit_floor
-    self._pit_floor_id = None if floor is None else int(physics.bind(floor).element_id)
-
   def terrain_ahead(self, physics):
-    """The `terrain_ahead` observation for the torso's current position."""
+    """The `terrain_ahead` observation for the torso's current position
+    (plain floats: a few features, read every control step)."""
     x = self.torso_com_x(physics)
     features = self._arena.features
     ground = self._arena.ground_height(x)
-    ahead = np.zeros_like(self._ahead)
-    ahead[0] = ground
+    values = [ground]
     first = int(np.searchsorted(features.front, x, side='right'))
-    for j in range(self._features_ahead):
-      row = 1 + j * _PER_FEATURE
-      i = first + j
-      if i >= features.num_blocks:
-        ahead[row] = self._max_obstacle_distance
-        continue
-      ahead[row] = min(features.front[i] - x, self._max_obstacle_distance)
-      ahead[row + 1] = features.height[i] - ground
-      ahead[row + 2] = features.length[i]
-      ahead[row + 3:row + _PER_FEATURE] = self._kind
-    return ahead
-
-  def touches_pit_floor(self, physics):
-    if self._pit_floor_id is None:
-      return False
-    contact = physics.data.contact
-    return bool(np.any(contact.geom1 == self._pit_floor_id)
-                or np.any(contact.geom2 == self._pit_floor_id))
+    for i in range(first, first + self._features_ahead):
+      if i < features.num_blocks:
+        values += [min(float(features.front[i]) - x, self._max_obstacle_distance),
+                   float(features.height[i]) - ground, float(features.length[i])]
+        values += self._kind
+      else:
+        values += self._no_feature
+    return np.array(values)
 
   def initialize_episode(self, physics, random_state):
     super().initialize_episode(physics, random_state)
@@ -99,7 +86,7 @@ class TerrainCourse(ObstacleCourse):
     self._cleared = max(cleared, self._cleared)
     if self._sparse and not self._fallen:
       self._reward = float(newly_cleared)
-    if self._pit_ends_episode and self.touches_pit_floor(physics):
+    if self._pit_ends_episode and self._arena.touches_pit_floor(physics):
       self._in_pit = True
       self._reward = -self._pit_penalty
 
