@@ -113,6 +113,9 @@ _TERRAIN_COMMON = dict(
     near_block_distance=1.0,  # a flip this close to a feature is "near" one
     features_ahead=2,         # features described in `terrain_ahead`
     reward='dense',           # 'dense': v_x - 0.1|u|^2; 'sparse': +1 per feature
+    # Geoms compiled for the features, moved along with the cheetah
+    # (arenas/blocks.py): fewer bodies make MuJoCo's step faster.
+    geom_window=48,
 )
 TASK_DEFAULTS.update({
     # bisk's HalfCheetah Hurdles: 3-6 m apart, 0.1 m thick, tops 0.16-0.46 m.
@@ -192,6 +195,7 @@ _TERRAIN_RULES = dict(
     near_block_distance=v.NONNEGATIVE,
     features_ahead=v.POSITIVE_INT,
     reward=v.one_of(*terrain.REWARDS),
+    geom_window=v.POSITIVE_INT,
 )
 _POSITIVE_RANGE = v.range_up_to(positive=True)
 
@@ -254,12 +258,15 @@ def _high(value):
 
 
 def _layout_args(settings):
-  """The layout keywords every course arena takes."""
+  """The layout keywords every course arena takes (and the geom window of
+  the terrains')."""
   layout = settings['layout']
   shift = float(settings['shift']) if layout == 'shifted' else 0.0
-  return dict(
-      shift=distributions.Uniform(-shift, shift) if shift else 0.0,
-      layout_seed=None if layout == 'random' else settings['train_layout_seed'])
+  args = dict(shift=distributions.Uniform(-shift, shift) if shift else 0.0,
+              layout_seed=None if layout == 'random' else settings['train_layout_seed'])
+  if 'geom_window' in settings:
+    args['window'] = int(settings['geom_window'])
+  return args
 
 
 def _block_arena(arena_class):

@@ -127,3 +127,21 @@ def test_metrics_use_the_terrain_names():
   for key in ('stuck', 'flips_near_feature', 'near_feature_fraction', 'fell_in_gap'):
     assert key in metrics
   assert 'blocks_cleared' not in metrics
+
+
+@pytest.mark.parametrize('task_name', TERRAIN_TASKS)
+def test_the_geom_window_holds_every_feature_near_the_cheetah(task_name):
+  env = _reset(task_name, geom_window=32)
+  arena, physics = env.task.arena, env.physics
+  layout = arena.layout
+  assert len(arena.block_geoms) == 32 < layout.num_blocks
+  for x in list(np.linspace(0.0, layout.back[-1] + 5, 60)) + [30.0, 2.0]:  # ahead, then back
+    _place(env, x, lift=1.0)
+    env.step(np.zeros(6))
+    x = env.task.torso_com_x(physics)
+    geoms = physics.bind(arena.block_geoms)
+    placed = {round(float(p), 6) for p, on in zip(geoms.xpos[:, 0], geoms.contype) if on}
+    centres = layout.front + layout.length / 2
+    near = (layout.back >= x - 3.0) & (layout.front <= x + 8.0)
+    for centre in centres[near]:
+      assert round(float(centre), 6) in placed, (task_name, x, centre)

@@ -13,6 +13,7 @@ counts as cleared (`features`); arenas whose features are not their geoms
 (the pits between the platforms of `Gaps`) override it, and `ground_height`.
 """
 
+import bisect
 import dataclasses
 
 from dm_control.composer import variation
@@ -34,6 +35,19 @@ class Layout:
 
   def __post_init__(self):
     object.__setattr__(self, 'back', self.front + self.length)
+    # Plain lists for `bisect`: tasks search the layout every control step,
+    # and np.searchsorted's call overhead is ten times bisect's.
+    object.__setattr__(self, '_front', self.front.tolist())
+    object.__setattr__(self, '_back', self.back.tolist())
+
+  def starting_at_or_before(self, x):
+    """How many entries have front <= x (entries are sorted by x)."""
+    return bisect.bisect_right(self._front, x)
+
+  def ending_before(self, x, inclusive=False):
+    """How many entries have back < x (back <= x if `inclusive`); the
+    entries never overlap, so their backs are sorted too."""
+    return (bisect.bisect_right if inclusive else bisect.bisect_left)(self._back, x)
 
   @property
   def num_blocks(self):
@@ -91,10 +105,18 @@ class BlockCourse(Floor):
       episode).
     min_spacing: the free ground kept between blocks after shifting, and
       before the first block.
-    max_blocks: size of the geom pool compiled into the model.
+    max_blocks: the most blocks a layout may have, and the size of the geom
+      pool compiled into the model unless `window` is set.
     max_height, max_length: the pool's compiled size; draws above it are an
       error.
     base_z: height of the blocks' bottom faces (and of the floor plane).
+    window: if set, only this many geoms are compiled, and they hold the
+      blocks from `behind` metres behind the walker onwards, moved along as
+      it advances (`follow`): MuJoCo's step costs grow with the number of
+      bodies, and a long course of small features (stairs, platforms) would
+      otherwise be several times slower than the suite's cheetah. `None`:
+      every block has its own geom for the whole episode.
+    behind: see `window`.
   """
 
   FEATURE_KIND = 'block'
@@ -102,7 +124,7 @@ class BlockCourse(Floor):
   def _build(self, num_blocks=60, first_block=6.0, spacing=9.0, height=0.25,
              length=1.0, shift=0.0, layout_seed=None, min_spacing=2.0,
              max_blocks=64, max_height=1.0, max_length=4.0, width=0.8,
-             base_z=0.0, name='block_course'):
+             base_z=0.0, window=None, behind=5.0, name='block_course'):
     self._params = dict(num_blocks=num_blocks, first_block=first_block,
                         spacing=spacing, height=height, length=length,
                         shift=shift)
@@ -113,6 +135,9 @@ class BlockCourse(Floor):
     self._max_length = float(max_length)
     self._width = float(width)
     self._base_z = float(base_z)
+    self._pool_size = self._max_blocks if window is None else min(int(window), self._max_blocks)
+    self._behind = float(behind)
+    self._window_start = 0
     # Upper bound on the course's extent, for the rendered floor.
     ground_length = max_blocks * (max_length + 20.0) + 50.0
     super()._build(name=name, ground_length=ground_length, ground_z=base_z)
@@ -121,7 +146,7 @@ class BlockCourse(Floor):
     # their body and only shrink below the compiled size, never grow past it.
     self._block_bodies = []
     self._blocks = []
-    for i in range(max_blocks):
+    for i in range(self._pool_size):
       body = self._mjcf_root.worldbody.add(
           'body', name=f'block_{i}', pos=(_parked_x(i, max_length), 0, 0))
       self._block_bodies.append(body)
@@ -156,7 +181,7 @@ class BlockCourse(Floor):
     Blocks are sorted and never overlap (touching ones make steps), so at
     most the last two starting before x can hold it."""
     layout = self._layout
-    i = int(np.searchsorted(layout.front, x, side='right'))
+    i = layout.starting_at_or_before(x)
     height = 0.0
     for j in (i - 1, i - 2):
       if j >= 0 and layout.back[j] >= x:
@@ -205,23 +230,47 @@ class BlockCourse(Floor):
     self.set_layout(physics, self.draw_layout(random_state))
 
   def set_layout(self, physics, layout):
-    """Moves and resizes the block pool to `layout`."""
+    """Moves and resizes the block pool to `layout` (its first `window`
+    blocks if windowed)."""
     n = layout.num_blocks
     if n > self._max_blocks:
       raise ValueError(f'layout has {n} blocks: expected at most {self._max_blocks}')
+    self._layout = layout
+    self._window_start = 0
+    self._place_pool(physics)
+
+  def follow(self, physics, x):
+    """Keeps a windowed pool on the blocks from `behind` metres behind x
+    onwards; moves it in steps of a quarter of the window (or back at once
+    when the walker goes back), so most control steps move nothing."""
+    if self._pool_size == self._max_blocks:
+      return
+    n = self._layout.num_blocks
+    start = self._layout.ending_before(x - self._behind)
+    last_start = max(n - self._pool_size, 0)
+    start = min(start, last_start)
+    if (start < self._window_start or start >= self._window_start + self._pool_size // 4
+        or (start == last_start != self._window_start)):
+      self._window_start = start
+      self._place_pool(physics)
+
+  def _place_pool(self, physics):
+    layout, pool = self._layout, self._pool_size
+    shown = slice(self._window_start, self._window_start + pool)
+    front, length, height = layout.front[shown], layout.length[shown], layout.height[shown]
+    n = len(front)
     bodies = physics.bind(self._block_bodies)
     geoms = physics.bind(self._blocks)
-    size = np.tile((self._max_length / 2, self._width / 2, self._max_height / 2),
-                   (self._max_blocks, 1))
-    size[:n, 0] = layout.length / 2
-    size[:n, 2] = layout.height / 2
-    body_pos = np.zeros((self._max_blocks, 3))
+    size = np.tile((self._max_length / 2, self._width / 2, self._max_height / 2), (pool, 1))
+    size[:n, 0] = length / 2
+    size[:n, 2] = height / 2
+    body_pos = np.zeros((pool, 3))
     body_pos[:, 2] = self._base_z
-    body_pos[:n, 0] = layout.front + layout.length / 2
-    body_pos[n:, 0] = _parked_x(np.arange(self._max_blocks - n), self._max_length)
-    geom_pos = np.zeros((self._max_blocks, 3))
+    body_pos[:n, 0] = front + length / 2
+    body_pos[n:, 0] = _parked_x(np.arange(pool - n), self._max_length)
+    geom_pos = np.zeros((pool, 3))
     geom_pos[:, 2] = size[:, 2]
-    active = (np.arange(self._max_blocks) < n).astype(np.int32)
+    active = (np.arange(pool) < n).astype(np.int32)
     bodies.pos = body_pos
     geoms.size = size
     geoms.pos = geom_pos
@@ -230,8 +279,6 @@ class BlockCourse(Floor):
     geoms.aabb = np.concatenate([np.zeros_like(size), size], axis=1)
     geoms.contype = active
     geoms.conaffinity = active
-    rgba = np.tile(_BLOCK_RGBA, (self._max_blocks, 1))
+    rgba = np.tile(_BLOCK_RGBA, (pool, 1))
     rgba[:, 3] = active
     geoms.rgba = rgba
-    self._layout = layout
-

@@ -29,7 +29,7 @@ class Gaps(BlockCourse):
     shift: an extra x offset per platform, drawn after the layout; pits
       stay at least `min_gap` wide.
     start_back: how far behind the start line the start platform begins.
-    layout_seed, width: as `BlockCourse`'s.
+    layout_seed, width, window: as `BlockCourse`'s.
   """
 
   FEATURE_KIND = 'gap'
@@ -37,7 +37,7 @@ class Gaps(BlockCourse):
   def _build(self, num_platforms=150, first_gap=4.0, platform_length=1.5,
              gap_width=0.45, pit_depth=0.5, shift=0.0, layout_seed=None, min_gap=0.1,
              max_platform_length=2.5, max_first_gap=6.0, start_back=5.0, width=0.8,
-             name='gaps'):
+             window=None, name='gaps'):
     self._platforms = dict(num_platforms=int(num_platforms), first_gap=first_gap,
                            platform_length=platform_length, gap_width=gap_width,
                            shift=shift)
@@ -48,7 +48,7 @@ class Gaps(BlockCourse):
                    min_spacing=min_gap, max_blocks=num_platforms + 1,
                    max_height=self._pit_depth,
                    max_length=max(max_platform_length, start_back + max_first_gap),
-                   width=width, base_z=-self._pit_depth, name=name)
+                   width=width, base_z=-self._pit_depth, window=window, name=name)
     # Counts the floor's contacts inside mj_step, cheaper than a scan of
     # the contact list from Python on every control step.
     self._pit_floor_touches = self._mjcf_root.sensor.add(
@@ -73,7 +73,7 @@ class Gaps(BlockCourse):
   def ground_height(self, x):
     """0 on a platform, -pit_depth over a pit (and behind the start)."""
     platforms = self.layout
-    i = int(np.searchsorted(platforms.front, x, side='right')) - 1
+    i = platforms.starting_at_or_before(x) - 1
     on_platform = i >= 0 and platforms.back[i] >= x
     return 0.0 if on_platform else -self._pit_depth
 

@@ -14,8 +14,9 @@ class Hurdles(BlockCourse):
   def _build(self, num_blocks=130, first_block=4.0, spacing=4.5, height=0.3,
              length=0.1, shift=0.0, layout_seed=None, min_spacing=1.0,
              max_blocks=130, max_height=1.0, max_length=0.5, width=0.8,
-             base_z=0.0, name='hurdles'):
+             base_z=0.0, window=None, name='hurdles'):
     super()._build(num_blocks=num_blocks, first_block=first_block, spacing=spacing,
                    height=height, length=length, shift=shift, layout_seed=layout_seed,
                    min_spacing=min_spacing, max_blocks=max_blocks, max_height=max_height,
-                   max_length=max_length, width=width, base_z=base_z, name=name)
+                   max_length=max_length, width=width, base_z=base_z, window=window,
+                   name=name)

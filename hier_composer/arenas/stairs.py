@@ -27,15 +27,15 @@ class Stairs(BlockCourse):
     rise: height of each step above the one before.
     tread: length of each step (drawn per step); at most `max_tread`.
     shift: an extra x offset per flight, drawn after the layout.
-    layout_seed, min_spacing, width: as `BlockCourse`'s; `min_spacing` is
-      the flat ground kept between flights after shifting.
+    layout_seed, min_spacing, width, window: as `BlockCourse`'s;
+      `min_spacing` is the flat ground kept between flights after shifting.
   """
 
   FEATURE_KIND = 'step'
 
   def _build(self, num_flights=30, first_flight=4.0, spacing=4.5, steps_per_flight=5,
              rise=0.2, tread=0.75, shift=0.0, layout_seed=None, min_spacing=2.0,
-             max_tread=1.0, width=0.8, name='stairs'):
+             max_tread=1.0, width=0.8, window=None, name='stairs'):
     self._flights = dict(num_flights=int(num_flights), first_flight=first_flight,
                          spacing=spacing, tread=tread, shift=shift)
     self._steps_per_flight = int(steps_per_flight)
@@ -44,7 +44,7 @@ class Stairs(BlockCourse):
     super()._build(num_blocks=num_flights * steps, layout_seed=layout_seed,
                    min_spacing=min_spacing, max_blocks=max(num_flights * steps, 1),
                    max_height=self._rise * self._steps_per_flight, max_length=max_tread,
-                   width=width, name=name)
+                   width=width, window=window, name=name)
 
   def draw_layout(self, random_state):
     base_random_state = self.base_random_state(random_state)

@@ -59,7 +59,7 @@ class ObstacleCourse(Locomotion):
     nearest obstacle (as above), and the distance to the closest feature
     ahead or behind (0 over one; inf without features)."""
     layout = self._arena.features
-    i = int(np.searchsorted(layout.back, x, side='right'))  # the block ahead or below
+    i = layout.ending_before(x, inclusive=True)  # the block ahead or below
     behind = x - layout.back[i - 1] if i > 0 else np.inf
     if i == layout.num_blocks:
       return np.array([self._max_obstacle_distance, 0.0]), float(behind)
@@ -80,6 +80,7 @@ class ObstacleCourse(Locomotion):
     flips = self.flips
     super().after_step(physics, random_state)
     x = self.torso_com_x(physics)
+    self._arena.follow(physics, x)
     self._nearest, closest = self._locate(x)
     self._recent_x.append(x)
     near = closest <= self._near_block_distance
@@ -104,7 +105,7 @@ class ObstacleCourse(Locomotion):
   def features_cleared(self, physics):
     """The arena's features wholly behind the torso's center of mass (they
     are sorted and never overlap, so their backs are sorted too)."""
-    return int(np.searchsorted(self._arena.features.back, self.torso_com_x(physics)))
+    return self._arena.features.ending_before(self.torso_com_x(physics))
 
   def episode_metrics(self, physics):
     metrics = super().episode_metrics(physics)

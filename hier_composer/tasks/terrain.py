@@ -62,7 +62,7 @@ class TerrainCourse(ObstacleCourse):
     features = self._arena.features
     ground = self._arena.ground_height(x)
     values = [ground]
-    first = int(np.searchsorted(features.front, x, side='right'))
+    first = features.starting_at_or_before(x)
     for i in range(first, first + self._features_ahead):
       if i < features.num_blocks:
         values += [min(float(features.front[i]) - x, self._max_obstacle_distance),
