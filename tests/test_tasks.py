@@ -39,7 +39,7 @@ TestStairsConformance = _conformance_case('stairs')
 def test_specs(task_name):
   env = hier_composer.load(task_name, random_state=0)
   expected = dict(PROPRIO)
-  if task_name in ('obstacles', 'rough'):
+  if task_name in ('obstacles', 'rough') + TERRAIN_TASKS:
     expected.update(obstacle_distance=(1,), obstacle_height=(1,))
   if task_name in TERRAIN_TASKS:
     expected.update(terrain_ahead=(15,))  # ground, then 2 x (3 numbers + 4 kinds)

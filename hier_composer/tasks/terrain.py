@@ -3,7 +3,10 @@
 An `ObstacleCourse` over any course arena, with what a benchmark needs
 beside it:
 
-- one observable, `terrain_ahead`: the height of the ground under the
+- one more observable, `terrain_ahead`, beside the course's two
+  (`obstacle_distance`, `obstacle_height` of the nearest feature, which the
+  primitives and the baseline trained on the block course read, so they
+  transfer): the height of the ground under the
   torso, then for each of the next `features_ahead` features whose front is
   ahead of the torso its distance, its height relative to that ground (a
   pit's is negative), its length along x and its kind (one-hot over
@@ -48,6 +51,7 @@ class TerrainCourse(ObstacleCourse):
     self._cleared = 0
     self._in_pit = False
     self._terrain_observables = collections.OrderedDict(
+        super().task_observables,
         terrain_ahead=observable.Generic(lambda _: self._ahead))
     self._terrain_observables['terrain_ahead'].enabled = True
 
