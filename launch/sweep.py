@@ -12,7 +12,9 @@ A sweep file defines `get_sweep()` returning a ConfigDict:
                       product is the sweep; lists under 'agent' and 'task'
                       themselves pick the base config
     overrides         {config key: value}, nested the same way, for every run
-    evaluate_on       layouts on which each finished run is also evaluated
+    evaluate_on       layouts on which each finished run is also evaluated:
+                      'train', 'shifted', 'random', or 'train@7' for the
+                      fixed layout of another layout seed (train_layout_seed=7)
     evaluate_episodes episodes of each of those evaluations
     cpus, gpus        resources each run declares to Ray
 
@@ -36,6 +38,7 @@ from absl import app
 from absl import flags
 from absl import logging
 
+from hier_composer import LAYOUTS
 from launch import cli
 from launch import loop
 from launch import rollouts
@@ -64,7 +67,18 @@ def load_sweep(path):
   for key, value in DEFAULTS.items():
     if key not in sweep:
       sweep[key] = value
+  for entry in sweep.evaluate_on:
+    evaluation_overrides(entry, path)
   return sweep
+
+
+def evaluation_overrides(entry, sweep_path=None):
+  """The task settings of an `evaluate_on` entry ('shifted', 'train@7')."""
+  layout, at, seed = str(entry).partition('@')
+  if layout not in LAYOUTS or (at and not seed.isdigit()):
+    raise ConfigError(f'sweep file {sweep_path}: evaluate_on entry {entry!r}: expected a '
+                      f'layout of {list(LAYOUTS)}, optionally @<layout seed> (e.g. train@7)')
+  return dict(layout=layout, **({'train_layout_seed': int(seed)} if at else {}))
 
 
 def _set(config, path, value):
@@ -142,7 +156,7 @@ def run_one(sweep, name, assignment, sweep_dir):
       continue
     summary = rollouts.evaluate_checkpoint(
         os.path.join(run_dir, run_folder.CHECKPOINT), sweep.evaluate_episodes,
-        seed=sweep.evaluate_seed, task_overrides={'layout': layout})
+        seed=sweep.evaluate_seed, task_overrides=evaluation_overrides(layout))
     run_folder.write_json(out, summary)
   return name
 

@@ -40,6 +40,22 @@ def test_variant_sweeps_train_on_their_layout():
     assert (name, config.task.layout, config.agent.interrupt_every) == ('seed=0', layout, 5)
 
 
+def test_library_sweeps_cover_both_training_layouts_and_other_layout_seeds():
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'rough_library_finetune.py'))
+  configs = [sweep.build_config(spec, a) for _, a in sweep.expand(spec)]
+  assert sorted({(c.task.layout, c.seed) for c in configs}) == [
+      (layout, seed) for layout in ('random', 'train') for seed in range(5)]
+  assert all(c.agent.finetune.enabled and c.total_steps == 200_000 for c in configs)
+  assert sweep.evaluation_overrides('train@1') == {'layout': 'train', 'train_layout_seed': 1}
+  assert sweep.evaluation_overrides('shifted') == {'layout': 'shifted'}
+
+
+@pytest.mark.parametrize('entry', ['sideways', 'train@x', 'train@'])
+def test_a_bad_evaluation_layout_is_named(entry):
+  with pytest.raises(ValueError, match=f"evaluate_on entry '{entry}'"):
+    sweep.evaluation_overrides(entry)
+
+
 def test_a_bad_override_is_named(tmp_path):
   path = tmp_path / 'bad.py'
   path.write_text('import ml_collections\n'
