@@ -32,6 +32,7 @@ from launch import stats
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
                'episodes.csv')
+REPORT_LIBRARY_FOLDERS = {'checkpoints', os.path.join('checkpoints', 'report')}
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
 
@@ -46,11 +47,12 @@ def _agent_config(run_dir):
 
 def method_name(run_dir, spec):
   """E.g. 'dqn_meta+finetune (trained on train)'; options from a library
-  folder other than checkpoints/ (the report's) add it: 'dqn_meta[rough]'."""
+  other than the report's (checkpoints/report/, checkpoints/ before it
+  moved there) add its folder: 'dqn_meta[rough]'."""
   agent = _agent_config(run_dir)
   name = spec['agent']
   folders = {os.path.dirname(p) for p in agent.get('option_paths') or ()}
-  if folders and folders != {'checkpoints'}:
+  if folders and not folders <= REPORT_LIBRARY_FOLDERS:
     name += f"[{','.join(sorted(os.path.basename(f) for f in folders))}]"
   if agent.get('finetune', {}).get('enabled'):
     name += '+finetune'

@@ -2,7 +2,7 @@ r"""Headless evaluation of a checkpoint: deterministic policy, N episodes.
 
     python launch/evaluate.py --checkpoint=runs/obstacles_ddpg_s0/checkpoint.pt \
         --episodes=100 --layout=shifted --json=results/eval.json --gif=roll.gif
-    python launch/evaluate.py --checkpoint=checkpoints/run.pt --task=obstacles \
+    python launch/evaluate.py --checkpoint=checkpoints/report/run.pt --task=obstacles \
         --config.task.spacing='(5.0, 8.0)' --config.task.block_height='(0.3, 0.4)'
 
 Prints mean/std return and the episode metrics (distance, blocks cleared,

@@ -1,6 +1,6 @@
 r"""Exports a finished run as a shippable checkpoint with a JSON card.
 
-    python launch/export.py --workdir=runs/primitives/run_s0 --out=checkpoints/run.pt
+    python launch/export.py --workdir=runs/primitives/run_s0 --out=checkpoints/report/run.pt
 
 The exported file is the run's checkpoint without its replay buffer (same
 format, loads with weights_only=True). The card beside it (run.json) holds

@@ -43,8 +43,20 @@ def observation_keys(config):
   return None if keys is None else list(keys)
 
 
+# The report's flat-ground library moved from checkpoints/ to
+# checkpoints/report/; configs saved before (the archived runs in docs/runs/)
+# name the old paths.
+MOVED_CHECKPOINTS = {
+    os.path.join('checkpoints', name): os.path.join('checkpoints', 'report', name)
+    for primitive in ('run', 'jump_high', 'jump_far') for name in (f'{primitive}.pt',
+                                                                   f'{primitive}.json')}
+
+
 def resolve_path(path):
-  """As given if it exists, else relative to the repository root."""
+  """As given if it exists, else relative to the repository root (a moved
+  checkpoint at its new place)."""
+  if not os.path.exists(path):
+    path = MOVED_CHECKPOINTS.get(os.path.normpath(path), path)
   if os.path.isabs(path) or os.path.exists(path):
     return path
   return os.path.join(REPOSITORY_ROOT, path)

@@ -1,8 +1,8 @@
 r"""Harvests start states from rollouts of trained policies, for
 start-state diversity (hier_composer/start_states.py).
 
-    python launch/harvest_states.py --checkpoint=checkpoints/run.pt \
-        --checkpoint=checkpoints/jump_far.pt --task=obstacles --layout=random \
+    python launch/harvest_states.py --checkpoint=checkpoints/report/run.pt \
+        --checkpoint=checkpoints/report/jump_far.pt --task=obstacles --layout=random \
         --episodes=10 --every=20 --out=checkpoints/rough/start_states.npz
 
 Each checkpoint (a flat policy or a meta-controller, as launch/evaluate.py

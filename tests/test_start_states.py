@@ -84,7 +84,7 @@ def test_a_malformed_file_is_refused_in_one_line(tmp_path):
 
 def test_harvested_states_restart_the_cheetah_where_the_policy_was(tmp_path):
   qpos, qvel, upside_down = harvest_states.harvest(
-      'checkpoints/run.pt', 'obstacles', {'layout': 'random', 'time_limit': 5.0},
+      'checkpoints/report/run.pt', 'obstacles', {'layout': 'random', 'time_limit': 5.0},
       episodes=2, every=10, keep='all', seed=0)
   assert len(qpos) == len(qvel) == len(upside_down) == 2 * 11  # steps 0, 10, ..., 100
   qpos, qvel = np.array(qpos), np.array(qvel)

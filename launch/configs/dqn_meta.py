@@ -32,8 +32,8 @@ def get_config():
   ))
   # One option per checkpoint, named by its file name; meta action i runs
   # option i.
-  config.option_paths = ('checkpoints/run.pt', 'checkpoints/jump_high.pt',
-                         'checkpoints/jump_far.pt')
+  config.option_paths = ('checkpoints/report/run.pt', 'checkpoints/report/jump_high.pt',
+                         'checkpoints/report/jump_far.pt')
   config.steps_per_option = 10
   config.option_discount = 1.0      # sum the low-level rewards within an option
   # k > 0: the meta-controller may interrupt the running option every k
