@@ -8,8 +8,9 @@ in the report, the interquartile mean of the runs' mean returns with a 95%
 stratified-bootstrap confidence interval, the task's metrics, and the
 probability of improvement between methods; then per method the env steps
 its runs took to reach each of --thresholds, with the options' pre-training
-steps beside them; then, for evaluations that counted them, where the
-flips happen: near a block, at a switch of option, with the base rates and
+steps beside them; with --adaptation, the terrain benchmark's table (return
+at --at_steps, env steps to --fractions_of_best of the best method's final
+return); then, for evaluations that counted them, where the flips happen: near a block, at a switch of option, with the base rates and
 the options' usage) and <out>_curves.png (evaluation return vs env steps,
 mean over seeds with a 95% bootstrap band).
 
@@ -209,6 +210,55 @@ def steps_table(groups, thresholds):
   return '\n'.join(lines) + '\n'
 
 
+def return_at(run_dir, step):
+  """The run's evaluation return at `step` env steps (eval.csv, linearly
+  interpolated); None if the run did not get that far."""
+  from launch import plot  # pylint: disable=g-import-not-at-top
+  steps, returns = plot.read_curve(run_dir)
+  if not steps.size or step > steps[-1]:
+    return None
+  return float(np.interp(step, steps, returns))
+
+
+def final_return(run_dir):
+  """The run's last evaluation return during training (eval.csv)."""
+  from launch import plot  # pylint: disable=g-import-not-at-top
+  return float(plot.read_curve(run_dir)[1][-1])
+
+
+def adaptation_table(groups, at_steps, fractions):
+  """Adaptation speed, the terrain benchmark's table: per method, the mean
+  evaluation return at each of `at_steps` env steps, and the env steps its
+  runs took to reach each of `fractions` of the best method's final return
+  (the best mean over runs of the last evaluation), with the options'
+  pre-training beside them."""
+  by_method = _runs_by_method(groups)
+  finals = {m: np.mean([final_return(d) for d in dirs]) for m, dirs in by_method.items()}
+  best_method = max(finals, key=finals.get)
+  best = finals[best_method]
+  at_header = ' | '.join(f'return at {s:,}' for s in at_steps)
+  reach_header = ' | '.join(f'{f:.0%} of best ({f * best:.0f})' for f in fractions)
+  lines = [f'Best final return: {best:.1f} ({best_method}).', '',
+           f'| method | runs | pre-training env steps | {at_header} | {reach_header} |',
+           '|---|---|---|' + '---|' * (len(at_steps) + len(fractions))]
+  for method, run_dirs in sorted(by_method.items()):
+    pretraining = {pretraining_env_steps(d) for d in run_dirs}
+    pretraining = (f'{pretraining.pop():,}' if len(pretraining) == 1 and None not in pretraining
+                   else 'unknown')
+    cells = []
+    for step in at_steps:
+      values = [v for v in (return_at(d, step) for d in run_dirs) if v is not None]
+      cells.append(f'{np.mean(values):.1f} ({len(values)}/{len(run_dirs)})' if values
+                   else 'not trained that long')
+    for fraction in fractions:
+      steps = [s for s in (env_steps_to_reach(d, fraction * best) for d in run_dirs)
+               if s is not None]
+      reached = f'({len(steps)}/{len(run_dirs)})'
+      cells.append(f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}')
+    lines.append(f'| {method} | {len(run_dirs)} | {pretraining} | {" | ".join(cells)} |')
+  return '\n'.join(lines) + '\n'
+
+
 def curves(groups, out):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
@@ -254,13 +304,23 @@ def main():
   parser.add_argument('--out', required=True, help='output path without extension')
   parser.add_argument('--thresholds', default='500,1000,2000,3000',
                       help='comma-separated returns for the env-steps-to-reach table')
+  parser.add_argument('--adaptation', action='store_true',
+                      help='add the adaptation table (the terrain benchmark\'s)')
+  parser.add_argument('--at_steps', default='50000,200000',
+                      help='comma-separated env steps for the adaptation table\'s returns')
+  parser.add_argument('--fractions_of_best', default='0.5,0.9',
+                      help='comma-separated fractions of the best final return for the '
+                      'adaptation table')
   parser.add_argument('--archive', help='also copy the runs\' small files to '
                       '<archive>/<sweep folder name>/')
   args = parser.parse_args()
-  try:
-    thresholds = [float(t) for t in args.thresholds.split(',')]
-  except ValueError:
-    parser.exit(2, f'error: --thresholds={args.thresholds!r}: expected comma-separated numbers\n')
+  numbers = {}
+  for flag in ('thresholds', 'at_steps', 'fractions_of_best'):
+    text = getattr(args, flag)
+    try:
+      numbers[flag] = [float(t) for t in text.split(',')]
+    except ValueError:
+      parser.exit(2, f'error: --{flag}={text!r}: expected comma-separated numbers\n')
   if args.archive:
     for sweep_dir in args.dir:
       archive(sweep_dir, args.archive)
@@ -272,7 +332,13 @@ def main():
   markdown += ('\nEnv steps to the first evaluation during training at or '
                'above each return: median over the runs that reach it (how many do); '
                'the pre-training steps of the options come on top.\n\n'
-               + steps_table(groups, thresholds))
+               + steps_table(groups, numbers['thresholds']))
+  if args.adaptation:
+    markdown += ('\nAdaptation speed (mean evaluation return during training at given '
+                 'env steps; env steps to fractions of the best method\'s final return, '
+                 'median over the runs that reach it):\n\n'
+                 + adaptation_table(groups, [int(s) for s in numbers['at_steps']],
+                                    numbers['fractions_of_best']))
   flips = flips_table(groups)
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '
