@@ -5,7 +5,10 @@ r"""Exports a finished run as a shippable checkpoint with a JSON card.
 The exported file is the run's checkpoint without its replay buffer (same
 format, loads with weights_only=True). The card beside it (run.json) holds
 the command that trained it, its seed, env steps, wall time, and a fresh
-evaluation (return, speed, upright / airborne fractions, peak height).
+evaluation (return, speed, upright / airborne fractions, peak height) on
+its own task and on each `--also_on` task (`task` or `task:layout`, e.g.
+`--also_on=run --also_on=obstacles:train`: a rough-ground primitive on flat
+ground and alone on the course).
 """
 
 import hashlib
@@ -31,9 +34,14 @@ flags.DEFINE_string('out', None, 'Exported checkpoint path (.pt).', required=Tru
 flags.DEFINE_integer('episodes', 10, 'Evaluation episodes for the card.')
 flags.DEFINE_integer('seed', experiment_config.CARD_EVALUATION_SEED,
                      'Seed of the card\'s evaluation.')
+flags.DEFINE_multi_string('also_on', [], 'Also evaluate on this task (task or task:layout).')
 
 
-def export(workdir, out, episodes, seed):
+def _evaluation(summary):
+  return {k: v for k, v in summary.items() if k not in ('checkpoint', 'returns')}
+
+
+def export(workdir, out, episodes, seed, also_on=()):
   source = os.path.join(workdir, run_folder.CHECKPOINT)
   payload = checkpoint.load(source)
   payload['state'] = policy_only(payload['state'])
@@ -53,10 +61,16 @@ def export(workdir, out, episodes, seed):
       'seed': json.loads(payload['config'])['seed'],
       'env_steps': payload['progress']['step'],
       'wall_time_s': round(payload['progress']['wall_time'], 1),
-      'evaluation': {k: v for k, v in summary.items()
-                     if k not in ('checkpoint', 'returns')},
+      'evaluation': _evaluation(summary),
       'evaluation_returns': summary['returns'],
   }
+  if also_on:
+    card['also_evaluated_on'] = {}
+  for entry in also_on:
+    task, _, layout = entry.partition(':')
+    other = rollouts.evaluate_checkpoint(out, episodes, seed, task,
+                                         {'layout': layout} if layout else None)
+    card['also_evaluated_on'][entry] = dict(_evaluation(other), returns=other['returns'])
   run_folder.write_json(os.path.splitext(out)[0] + '.json', card)
   return card
 
@@ -78,7 +92,7 @@ def main(argv):
     if f.episodes < 1:
       raise experiment_config.ConfigError(f'--episodes={f.episodes}: expected >= 1')
     cli.check_writable('--out', f.out)
-    card = export(f.workdir, f.out, f.episodes, f.seed)
+    card = export(f.workdir, f.out, f.episodes, f.seed, f.also_on)
   print(json.dumps(card['evaluation'], indent=2))
 
 

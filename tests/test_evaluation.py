@@ -102,7 +102,11 @@ def test_evaluate_takes_any_task_setting(tiny_ddpg_run, tmp_path):
 
 def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
   out = tmp_path / 'primitive.pt'
-  card = export.export(str(tiny_ddpg_run), str(out), episodes=1, seed=0)
+  card = export.export(str(tiny_ddpg_run), str(out), episodes=1, seed=0,
+                       also_on=('obstacles:shifted',))
+  on_course = card['also_evaluated_on']['obstacles:shifted']
+  assert (on_course['task'], on_course['layout']) == ('obstacles', 'shifted')
+  assert 'blocks_cleared_mean' in on_course and len(on_course['returns']) == 1
   payload = checkpoint.load(out, agent='ddpg')
   assert 'replay' not in payload['state'] and 'actor' in payload['state']
   assert os.path.getsize(out) < os.path.getsize(tiny_ddpg_run / 'checkpoint.pt')
