@@ -198,16 +198,25 @@ def steps_table(groups, thresholds):
   lines = [f'| method | runs | pre-training env steps | {header} |',
            '|---|---|---|' + '---|' * len(thresholds)]
   for method, run_dirs in sorted(_runs_by_method(groups).items()):
-    pretraining = {pretraining_env_steps(d) for d in run_dirs}
-    pretraining = (f'{pretraining.pop():,}' if len(pretraining) == 1 and None not in pretraining
-                   else 'unknown')
-    cells = []
-    for threshold in thresholds:
-      steps = [s for s in (env_steps_to_reach(d, threshold) for d in run_dirs) if s is not None]
-      reached = f'({len(steps)}/{len(run_dirs)})'
-      cells.append(f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}')
-    lines.append(f'| {method} | {len(run_dirs)} | {pretraining} | {" | ".join(cells)} |')
+    cells = [_steps_to_reach_cell(run_dirs, t) for t in thresholds]
+    lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
+                 f'{" | ".join(cells)} |')
   return '\n'.join(lines) + '\n'
+
+
+def _pretraining_cell(run_dirs):
+  """The runs' options' pre-training env steps ('unknown' if a card is
+  missing or the runs differ)."""
+  pretraining = {pretraining_env_steps(d) for d in run_dirs}
+  return (f'{pretraining.pop():,}' if len(pretraining) == 1 and None not in pretraining
+          else 'unknown')
+
+
+def _steps_to_reach_cell(run_dirs, threshold):
+  """Median env steps to `threshold` over the runs that reach it, and how many do."""
+  steps = [s for s in (env_steps_to_reach(d, threshold) for d in run_dirs) if s is not None]
+  reached = f'({len(steps)}/{len(run_dirs)})'
+  return f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}'
 
 
 def return_at(run_dir, step):
@@ -242,20 +251,14 @@ def adaptation_table(groups, at_steps, fractions):
            f'| method | runs | pre-training env steps | {at_header} | {reach_header} |',
            '|---|---|---|' + '---|' * (len(at_steps) + len(fractions))]
   for method, run_dirs in sorted(by_method.items()):
-    pretraining = {pretraining_env_steps(d) for d in run_dirs}
-    pretraining = (f'{pretraining.pop():,}' if len(pretraining) == 1 and None not in pretraining
-                   else 'unknown')
     cells = []
     for step in at_steps:
       values = [v for v in (return_at(d, step) for d in run_dirs) if v is not None]
       cells.append(f'{np.mean(values):.1f} ({len(values)}/{len(run_dirs)})' if values
                    else 'not trained that long')
-    for fraction in fractions:
-      steps = [s for s in (env_steps_to_reach(d, fraction * best) for d in run_dirs)
-               if s is not None]
-      reached = f'({len(steps)}/{len(run_dirs)})'
-      cells.append(f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}')
-    lines.append(f'| {method} | {len(run_dirs)} | {pretraining} | {" | ".join(cells)} |')
+    cells += [_steps_to_reach_cell(run_dirs, f * best) for f in fractions]
+    lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
+                 f'{" | ".join(cells)} |')
   return '\n'.join(lines) + '\n'
 
 
