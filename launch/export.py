@@ -6,10 +6,14 @@ The exported file is the run's checkpoint without its replay buffer (same
 format, loads with weights_only=True). The card beside it (run.json) holds
 the command that trained it, its seed, env steps, wall time, and a fresh
 evaluation (return, speed, upright / airborne fractions, peak height) on
-its own task and on each `--also_on` task (`task` or `task:layout`, e.g.
-`--also_on=run --also_on=obstacles:train`: a rough-ground primitive on flat
-ground and alone on the course).
+its own task and on each `--also_on` task: `task`, `task:layout` or
+`task:key=value,...` (task settings), e.g. `--also_on=obstacles:num_blocks=0
+--also_on=obstacles:train`: a primitive that reads the course's
+observation on flat ground and alone on the course. Nothing is written
+unless every evaluation succeeds.
 """
+
+import ast
 
 import hashlib
 import json
@@ -34,43 +38,72 @@ flags.DEFINE_string('out', None, 'Exported checkpoint path (.pt).', required=Tru
 flags.DEFINE_integer('episodes', 10, 'Evaluation episodes for the card.')
 flags.DEFINE_integer('seed', experiment_config.CARD_EVALUATION_SEED,
                      'Seed of the card\'s evaluation.')
-flags.DEFINE_multi_string('also_on', [], 'Also evaluate on this task (task or task:layout).')
+flags.DEFINE_multi_string('also_on', [], 'Also evaluate on this task: task, task:layout '
+                          'or task:key=value,... (task settings).')
 
 
 def _evaluation(summary):
   return {k: v for k, v in summary.items() if k not in ('checkpoint', 'returns')}
 
 
+def parse_also_on(entry):
+  """'obstacles:train' -> ('obstacles', {'layout': 'train'});
+  'obstacles:num_blocks=0' -> ('obstacles', {'num_blocks': 0})."""
+  task, _, rest = entry.partition(':')
+  if not rest:
+    return task, {}
+  if '=' not in rest:
+    return task, {'layout': rest}
+  overrides = {}
+  for item in rest.split(','):
+    key, equals, value = item.partition('=')
+    if not equals or not key:
+      raise experiment_config.ConfigError(
+          f'--also_on={entry!r}: expected task, task:layout or task:key=value,...')
+    try:
+      overrides[key] = ast.literal_eval(value)
+    except (ValueError, SyntaxError):
+      overrides[key] = value
+  return task, overrides
+
+
 def export(workdir, out, episodes, seed, also_on=()):
   source = os.path.join(workdir, run_folder.CHECKPOINT)
   payload = checkpoint.load(source)
   payload['state'] = policy_only(payload['state'])
-  checkpoint.save(out, payload)
-  summary = rollouts.evaluate_checkpoint(out, episodes, seed)
-  command_file = os.path.join(workdir, run_folder.COMMAND)
-  commands = open(command_file).read().splitlines() if os.path.exists(command_file) else []
-  with open(out, 'rb') as f:
-    digest = hashlib.sha256(f.read()).hexdigest()
-  card = {
-      'checkpoint': os.path.basename(out),
-      'sha256': digest,
-      'agent': payload['agent'],
-      'task': json.loads(payload['config'])['task'],
-      'command': commands[0] if commands else None,
-      'resumed_with': commands[1:],
-      'seed': json.loads(payload['config'])['seed'],
-      'env_steps': payload['progress']['step'],
-      'wall_time_s': round(payload['progress']['wall_time'], 1),
-      'evaluation': _evaluation(summary),
-      'evaluation_returns': summary['returns'],
-  }
-  if also_on:
-    card['also_evaluated_on'] = {}
-  for entry in also_on:
-    task, _, layout = entry.partition(':')
-    other = rollouts.evaluate_checkpoint(out, episodes, seed, task,
-                                         {'layout': layout} if layout else None)
-    card['also_evaluated_on'][entry] = dict(_evaluation(other), returns=other['returns'])
+  also_on = {entry: parse_also_on(entry) for entry in also_on}
+  # Evaluated from a temporary file beside `out`, renamed into place with
+  # its card only when every evaluation has succeeded.
+  staged = f'{out}.export.{os.getpid()}'
+  try:
+    checkpoint.save(staged, payload)
+    summary = rollouts.evaluate_checkpoint(staged, episodes, seed)
+    others = {entry: rollouts.evaluate_checkpoint(staged, episodes, seed, task, overrides)
+              for entry, (task, overrides) in also_on.items()}
+    command_file = os.path.join(workdir, run_folder.COMMAND)
+    commands = open(command_file).read().splitlines() if os.path.exists(command_file) else []
+    with open(staged, 'rb') as f:
+      digest = hashlib.sha256(f.read()).hexdigest()
+    card = {
+        'checkpoint': os.path.basename(out),
+        'sha256': digest,
+        'agent': payload['agent'],
+        'task': json.loads(payload['config'])['task'],
+        'command': commands[0] if commands else None,
+        'resumed_with': commands[1:],
+        'seed': json.loads(payload['config'])['seed'],
+        'env_steps': payload['progress']['step'],
+        'wall_time_s': round(payload['progress']['wall_time'], 1),
+        'evaluation': _evaluation(summary),
+        'evaluation_returns': summary['returns'],
+    }
+    if others:
+      card['also_evaluated_on'] = {entry: dict(_evaluation(other), returns=other['returns'])
+                                   for entry, other in others.items()}
+    os.replace(staged, out)
+  finally:
+    if os.path.exists(staged):
+      os.remove(staged)
   run_folder.write_json(os.path.splitext(out)[0] + '.json', card)
   return card
 

@@ -102,11 +102,16 @@ def test_evaluate_takes_any_task_setting(tiny_ddpg_run, tmp_path):
 
 def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
   out = tmp_path / 'primitive.pt'
+  with pytest.raises(ConfigError, match='no_such_setting'):
+    export.export(str(tiny_ddpg_run), str(out), episodes=1, seed=0,
+                  also_on=('obstacles:no_such_setting=1',))
+  assert not os.listdir(tmp_path)  # nothing written when an evaluation fails
   card = export.export(str(tiny_ddpg_run), str(out), episodes=1, seed=0,
-                       also_on=('obstacles:shifted',))
+                       also_on=('obstacles:shifted', 'obstacles:num_blocks=0'))
   on_course = card['also_evaluated_on']['obstacles:shifted']
   assert (on_course['task'], on_course['layout']) == ('obstacles', 'shifted')
   assert 'blocks_cleared_mean' in on_course and len(on_course['returns']) == 1
+  assert card['also_evaluated_on']['obstacles:num_blocks=0']['blocks_cleared_mean'] == 0
   payload = checkpoint.load(out, agent='ddpg')
   assert 'replay' not in payload['state'] and 'actor' in payload['state']
   assert os.path.getsize(out) < os.path.getsize(tiny_ddpg_run / 'checkpoint.pt')
