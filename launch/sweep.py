@@ -16,6 +16,8 @@ A sweep file defines `get_sweep()` returning a ConfigDict:
                       'train', 'shifted', 'random', or 'train@7' for the
                       fixed layout of another layout seed (train_layout_seed=7)
     evaluate_episodes episodes of each of those evaluations
+    evaluate_overrides task settings for those evaluations (e.g. a run that
+                      trained with fall_ends_episode evaluated without it)
     cpus, gpus        resources each run declares to Ray
 
 Each run is one call of `launch.loop.run_experiment` (the entry point
@@ -50,6 +52,7 @@ RUN_SPEC = 'run.json'
 
 
 DEFAULTS = dict(grid={}, overrides={}, evaluate_on=(), evaluate_episodes=100,
+                evaluate_overrides={},
                 evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0)
 
 
@@ -156,7 +159,8 @@ def run_one(sweep, name, assignment, sweep_dir):
       continue
     summary = rollouts.evaluate_checkpoint(
         os.path.join(run_dir, run_folder.CHECKPOINT), sweep.evaluate_episodes,
-        seed=sweep.evaluate_seed, task_overrides=evaluation_overrides(layout))
+        seed=sweep.evaluate_seed,
+        task_overrides=dict(sweep.evaluate_overrides, **evaluation_overrides(layout)))
     run_folder.write_json(out, summary)
   return name
 

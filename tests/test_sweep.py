@@ -50,6 +50,23 @@ def test_library_sweeps_cover_both_training_layouts_and_other_layout_seeds():
   assert sweep.evaluation_overrides('shifted') == {'layout': 'shifted'}
 
 
+def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path, monkeypatch):
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'rough_library_flip_aware.py'))
+  name, assignment = sweep.expand(spec)[0]
+  calls = []
+  monkeypatch.setattr(sweep.loop, 'run_experiment', lambda *args, **kwargs: None)
+  monkeypatch.setattr(sweep.rollouts, 'evaluate_checkpoint',
+                      lambda path, episodes, seed, task_overrides: calls.append(task_overrides)
+                      or {'returns': [0.0]})
+  sweep.run_one(spec, name, assignment, str(tmp_path))
+  assert calls == [dict(fall_ends_episode=False, fall_penalty=0.0, **layout) for layout in (
+      {'layout': 'train'}, {'layout': 'shifted'}, {'layout': 'train', 'train_layout_seed': 1},
+      {'layout': 'train', 'train_layout_seed': 2})]
+  assert sorted(os.listdir(tmp_path / name)) == [
+      'eval_shifted.json', 'eval_train.json', 'eval_train@1.json', 'eval_train@2.json',
+      'run.json']
+
+
 @pytest.mark.parametrize('entry', ['sideways', 'train@x', 'train@'])
 def test_a_bad_evaluation_layout_is_named(entry):
   with pytest.raises(ValueError, match=f"evaluate_on entry '{entry}'"):
