@@ -12,6 +12,8 @@ A sweep file defines `get_sweep()` returning a ConfigDict:
                       product is the sweep; lists under 'agent' and 'task'
                       themselves pick the base config
     overrides         {config key: value}, nested the same way, for every run
+    agent_overrides   {agent name: {config.agent key: value}}, for the runs of
+                      that agent only (after `overrides`)
     evaluate_on       layouts on which each finished run is also evaluated:
                       'train', 'shifted', 'random', or 'train@7' for the
                       fixed layout of another layout seed (train_layout_seed=7)
@@ -51,7 +53,8 @@ from launch.configs.experiment import ConfigError
 RUN_SPEC = 'run.json'
 
 
-DEFAULTS = dict(grid={}, overrides={}, evaluate_on=(), evaluate_episodes=100,
+DEFAULTS = dict(grid={}, overrides={}, agent_overrides={}, evaluate_on=(),
+                evaluate_episodes=100,
                 evaluate_overrides={},
                 evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0)
 
@@ -132,6 +135,8 @@ def build_config(sweep, assignment):
   config = experiment_config.get_config(task, agent)
   for path, value in _flatten(sweep.overrides).items():
     _set(config, path, value)
+  for path, value in _flatten(sweep.agent_overrides.get(agent, {})).items():
+    _set(config, f'agent.{path}', value)
   for path, value in assignment.items():
     if path not in ('agent', 'task'):
       _set(config, path, value)

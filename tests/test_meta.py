@@ -28,6 +28,9 @@ from tests.test_dqn import _train
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHIPPED = [os.path.join(ROOT, p) for p in dqn_meta.get_config().option_paths]
+# The report's flat-ground primitives: the tests below that run on flat
+# ground or name options use them.
+REPORT = [os.path.join(ROOT, p) for p in dqn_meta.REPORT_LIBRARY]
 
 
 class _Always:
@@ -40,7 +43,8 @@ class _Always:
 
 
 def test_the_default_config_lists_the_shipped_primitives():
-  for path in SHIPPED:
+  assert SHIPPED[0].endswith(os.path.join('checkpoints', 'rough', 'run_rough.pt'))
+  for path in SHIPPED + REPORT:
     assert os.path.exists(path), f'{path} is not shipped'
     assert os.path.exists(os.path.splitext(path)[0] + '.json'), 'its card is missing'
 
@@ -62,7 +66,7 @@ def test_dqn_learns_to_pick_the_running_option_on_flat_ground():
   def meta_env(seed):
     env = hier_composer.load('run', random_state=seed, time_limit=10.0)  # 20 meta steps
     options = [Option(os.path.basename(p), p, env.observation_spec(), env.action_spec())
-               for p in SHIPPED[:2]]                                      # run, jump_high
+               for p in REPORT[:2]]                                       # run, jump_high
     return OptionEnvironment(env, options, steps_per_option=10)
 
   config = experiment_config.get_config('run', 'dqn_meta').agent
@@ -83,7 +87,8 @@ def _finetune_config(steps):
   config.task.time_limit = 5.0                     # 100 env steps: 10 meta steps
   config.update(total_steps=steps, eval_every=steps, checkpoint_every=300,
                 eval_episodes=1, log_every=steps)
-  config.agent.update(learning_starts=20, batch_size=16, hidden_sizes=(32, 32))
+  config.agent.update(learning_starts=20, batch_size=16, hidden_sizes=(32, 32),
+                      option_paths=dqn_meta.REPORT_LIBRARY)
   config.agent.finetune.update(enabled=True, learning_starts=64, batch_size=32,
                                critic_warmup=40, replay_capacity=2_000)
   return config

@@ -9,6 +9,7 @@ import time
 
 import pytest
 
+from launch import factory
 from launch import sweep
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -153,3 +154,7 @@ def test_the_shipped_sweeps_keep_the_budgets_of_their_archived_runs(name):
       archived = json.load(f)
     for key in ('total_steps', 'eval_every', 'checkpoint_every'):
       assert config[key] == archived[key], (run_name, key)
+    # The same options: the report's library, named by its old paths then.
+    if 'option_paths' in archived['agent']:
+      assert [factory.resolve_path(p) for p in config.agent.option_paths] == [
+          factory.resolve_path(p) for p in archived['agent']['option_paths']], run_name

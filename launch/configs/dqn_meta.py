@@ -17,6 +17,14 @@ from launch.configs import ddpg
 from launch.configs import dqn
 
 
+# The report's flat-ground primitives (its experiment, Table 1), and the
+# rough-ground library (docs/library.md), the default.
+REPORT_LIBRARY = ('checkpoints/report/run.pt', 'checkpoints/report/jump_high.pt',
+                  'checkpoints/report/jump_far.pt')
+ROUGH_LIBRARY = ('checkpoints/rough/run_rough.pt', 'checkpoints/rough/jump_far_rough.pt',
+                 'checkpoints/rough/run_td3.pt')
+
+
 def get_config():
   config = dqn.get_config()
   config.update(dict(
@@ -32,8 +40,7 @@ def get_config():
   ))
   # One option per checkpoint, named by its file name; meta action i runs
   # option i.
-  config.option_paths = ('checkpoints/report/run.pt', 'checkpoints/report/jump_high.pt',
-                         'checkpoints/report/jump_far.pt')
+  config.option_paths = ROUGH_LIBRARY
   config.steps_per_option = 10
   config.option_discount = 1.0      # sum the low-level rewards within an option
   # k > 0: the meta-controller may interrupt the running option every k

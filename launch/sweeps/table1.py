@@ -4,6 +4,8 @@ training layout and on shifted layouts."""
 
 import ml_collections
 
+from launch.configs.dqn_meta import REPORT_LIBRARY
+
 
 def get_sweep():
   return ml_collections.ConfigDict(dict(
@@ -16,6 +18,7 @@ def get_sweep():
       },
       # fp32 matmuls: the runs made before the default became 'medium'.
       overrides={'matmul_precision': 'highest'},
+      agent_overrides={'dqn_meta': {'option_paths': REPORT_LIBRARY}},
       evaluate_on=('train', 'shifted'),
       evaluate_episodes=100,
       cpus=1,
