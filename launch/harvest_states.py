@@ -31,40 +31,16 @@ from launch import rollouts
 from launch.configs import experiment as experiment_config
 from launch.configs import tasks
 
-KEEP = ('all', 'upside_down')
-
 flags.DEFINE_multi_string('checkpoint', None, 'Policy checkpoint(s) to roll out.',
                           required=True)
 flags.DEFINE_string('task', 'obstacles', 'Task the policies run on.')
 flags.DEFINE_string('layout', 'random', 'Layout of a course task.')
 flags.DEFINE_integer('episodes', 10, 'Episodes per checkpoint (>= 1).')
 flags.DEFINE_integer('every', 20, 'Keep every n-th env step (>= 1).')
-flags.DEFINE_enum('keep', 'all', KEEP, 'Which states to keep.')
+flags.DEFINE_enum('keep', 'all', rollouts.KEEP, 'Which states to keep.')
 flags.DEFINE_integer('seed', experiment_config.EVALUATION_SEED + 1,
                      'Seed of the rollouts\' environments.')
 flags.DEFINE_string('out', None, 'Write the states here (.npz).', required=True)
-
-
-def harvest(path, task_name, task_overrides, episodes, every, keep, seed):
-  """The states kept from `episodes` rollouts of checkpoint `path` on
-  `task_name` (with `task_overrides`): (qpos list, qvel list, upside-down
-  flags)."""
-  agent, env, _ = rollouts.load_agent(path, task_name, task_overrides, seed)
-  qpos, qvel, upside_down = [], [], []
-
-  def record(low_level, _):
-    physics, task = low_level.physics, low_level.task
-    flipped = bool(task.walker.is_upside_down(physics))
-    if keep == 'upside_down' and not flipped:
-      return
-    q, v = start_states.capture(task.walker, physics, task.ground_height(physics))
-    qpos.append(q)
-    qvel.append(v)
-    upside_down.append(flipped)
-
-  recorder = rollouts.StepRecorder(env, record, every=every)
-  rollouts.evaluate(env, agent, episodes, on_step=recorder.on_step)
-  return qpos, qvel, upside_down
 
 
 def main(argv):
@@ -81,7 +57,8 @@ def main(argv):
     overrides = {'layout': f.layout} if 'layout' in tasks.get_config(f.task) else {}
     qpos, qvel, flips, sources = [], [], [], []
     for path in f.checkpoint:
-      q, v, u = harvest(path, f.task, overrides, f.episodes, f.every, f.keep, f.seed)
+      q, v, u = rollouts.harvest_states(path, f.task, overrides, f.episodes, f.every,
+                                        f.keep, f.seed)
       print(f'{path}: {len(q)} states, {np.mean(u) if u else 0:.0%} upside down')
       qpos += q
       qvel += v

@@ -1,6 +1,7 @@
 """Deterministic-policy rollouts and their episode metrics, and loading a
 checkpoint with its environment: shared by training (launch/loop.py),
-launch/evaluate.py, the export of primitives and the sweeps."""
+launch/evaluate.py, the export of primitives, the sweeps and the harvest of
+start states (launch/harvest_states.py)."""
 
 import json
 import os
@@ -11,6 +12,7 @@ from agents import checkpoint
 from agents.observations import describe_environment
 from agents.options import OptionEnvironment
 from hier_composer import render
+from hier_composer import start_states
 from hier_composer.environment import Environment
 from launch import factory
 from launch.configs import experiment as experiment_config
@@ -159,3 +161,31 @@ def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=Non
   return dict(summarize(result), checkpoint=os.fspath(path),
               task=config.task.name, layout=config.task.get('layout'),
               seed=seed, returns=result['returns'])
+
+
+KEEP = ('all', 'upside_down')  # which harvested states to keep
+
+
+def harvest_states(path, task_name, task_overrides, episodes, every, keep, seed):
+  """Start states (hier_composer/start_states.py) from `episodes` rollouts
+  of checkpoint `path` on `task_name` (with `task_overrides`): every
+  `every`-th env step's state, all of them or (`keep='upside_down'`) those
+  lying on the back. Returns (qpos list, qvel list, upside-down flags)."""
+  if keep not in KEEP:
+    raise ValueError(f'keep={keep!r}: expected one of {KEEP}')
+  agent, env, _ = load_agent(path, task_name, task_overrides, seed)
+  qpos, qvel, upside_down = [], [], []
+
+  def record(low_level, _):
+    physics, task = low_level.physics, low_level.task
+    flipped = bool(task.walker.is_upside_down(physics))
+    if keep == 'upside_down' and not flipped:
+      return
+    q, v = start_states.capture(task.walker, physics, task.ground_height(physics))
+    qpos.append(q)
+    qvel.append(v)
+    upside_down.append(flipped)
+
+  recorder = StepRecorder(env, record, every=every)
+  evaluate(env, agent, episodes, on_step=recorder.on_step)
+  return qpos, qvel, upside_down

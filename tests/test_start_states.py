@@ -5,7 +5,7 @@ import pytest
 
 import hier_composer
 from hier_composer import start_states
-from launch import harvest_states
+from launch import rollouts
 
 _NUM_JOINTS = 9
 
@@ -83,7 +83,7 @@ def test_a_malformed_file_is_refused_in_one_line(tmp_path):
 
 
 def test_harvested_states_restart_the_cheetah_where_the_policy_was(tmp_path):
-  qpos, qvel, upside_down = harvest_states.harvest(
+  qpos, qvel, upside_down = rollouts.harvest_states(
       'checkpoints/report/run.pt', 'obstacles', {'layout': 'random', 'time_limit': 5.0},
       episodes=2, every=10, keep='all', seed=0)
   assert len(qpos) == len(qvel) == len(upside_down) == 2 * 11  # steps 0, 10, ..., 100
