@@ -55,8 +55,8 @@ class Stairs(BlockCourse):
     first = float(variation.evaluate(self._flights['first_flight'],
                                      random_state=base_random_state))
     spacing = per_block(self._flights['spacing'], num_flights, base_random_state)
-    treads = np.stack([per_block(self._flights['tread'], len(heights), base_random_state)
-                       for _ in range(num_flights)])
+    treads = per_block(self._flights['tread'], num_flights * len(heights),
+                       base_random_state).reshape(num_flights, len(heights))
     self.check_sizes(np.tile(heights, num_flights), treads.ravel())
     flight_length = treads.sum(axis=1)
     flight_front = first + np.concatenate(
