@@ -48,6 +48,7 @@ _COMMON = dict(
 )
 
 LAYOUTS = ('train', 'shifted', 'random')
+MIN_GEOM_WINDOW = 16
 # The block pool's compiled size: a block may be drawn smaller, never larger.
 MAX_BLOCK_HEIGHT = 1.0
 MAX_BLOCK_LENGTH = 4.0
@@ -113,8 +114,10 @@ _TERRAIN_COMMON = dict(
     near_block_distance=1.0,  # a flip this close to a feature is "near" one
     features_ahead=2,         # features described in `terrain_ahead`
     reward='dense',           # 'dense': v_x - 0.1|u|^2; 'sparse': +1 per feature
-    # Geoms compiled for the features, moved along with the cheetah
-    # (arenas/blocks.py): fewer bodies make MuJoCo's step faster.
+    # Box geoms compiled (the features', or the platforms' on `gaps`), moved
+    # along with the cheetah (arenas/blocks.py): fewer bodies make MuJoCo's
+    # step faster. At least MIN_GEOM_WINDOW, so that the boxes ahead always
+    # reach past what the cheetah can meet within a control step.
     geom_window=48,
 )
 TASK_DEFAULTS.update({
@@ -140,7 +143,8 @@ TASK_DEFAULTS.update({
         pit_ends_episode=True,
         pit_penalty=0.0),
     # bisk's Stairs (0.2 m rise, 0.5-1.0 m treads), in flights of
-    # steps_per_flight up and as many down, flat ground between flights.
+    # steps_per_flight up and steps_per_flight - 1 down (the top step is
+    # shared), flat ground between flights.
     'stairs': dict(
         _TERRAIN_COMMON,
         num_flights=30,          # ~340 m
@@ -168,34 +172,31 @@ _COMMON_RULES = dict(
     reward_weights={name: v.FINITE for name in _COMMON['reward_weights']},
 )
 
-_COURSE_RULES = dict(
-    _COMMON_RULES,
-    layout=v.one_of(*LAYOUTS),
-    train_layout_seed=v.NONNEGATIVE_INT,
+_BLOCK_RULES = dict(
     num_blocks=v.NONNEGATIVE_INT,
     first_block=v.NONNEGATIVE_RANGE,
     spacing=v.NONNEGATIVE_RANGE,
     block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
     block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+)
+
+_LAYOUT_RULES = dict(
+    layout=v.one_of(*LAYOUTS),
+    train_layout_seed=v.NONNEGATIVE_INT,
     shift=v.NONNEGATIVE,
     max_obstacle_distance=v.POSITIVE,
     stuck_window=v.POSITIVE,
     stuck_distance=v.NONNEGATIVE,
     near_block_distance=v.NONNEGATIVE,
 )
-
 _TERRAIN_RULES = dict(
     _COMMON_RULES,
-    layout=v.one_of(*LAYOUTS),
-    train_layout_seed=v.NONNEGATIVE_INT,
-    shift=v.NONNEGATIVE,
-    max_obstacle_distance=v.POSITIVE,
-    stuck_window=v.POSITIVE,
-    stuck_distance=v.NONNEGATIVE,
-    near_block_distance=v.NONNEGATIVE,
+    **_LAYOUT_RULES,
     features_ahead=v.POSITIVE_INT,
     reward=v.one_of(*terrain.REWARDS),
-    geom_window=v.POSITIVE_INT,
+    geom_window=v.Rule(f'an integer >= {MIN_GEOM_WINDOW}',
+                       lambda n: isinstance(n, int) and not isinstance(n, bool)
+                       and n >= MIN_GEOM_WINDOW),
 )
 _POSITIVE_RANGE = v.range_up_to(positive=True)
 
@@ -205,12 +206,9 @@ TASK_RULES = {
     'run': _COMMON_RULES,
     'jump_high': _COMMON_RULES,
     'jump_far': _COMMON_RULES,
-    'obstacles': _COURSE_RULES,
-    'rough': _COURSE_RULES,
-    'hurdles': dict(_TERRAIN_RULES, num_blocks=v.NONNEGATIVE_INT,
-                    first_block=v.NONNEGATIVE_RANGE, spacing=v.NONNEGATIVE_RANGE,
-                    block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
-                    block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True)),
+    'obstacles': dict(_COMMON_RULES, **_LAYOUT_RULES, **_BLOCK_RULES),
+    'rough': dict(_COMMON_RULES, **_LAYOUT_RULES, **_BLOCK_RULES),
+    'hurdles': dict(_TERRAIN_RULES, **_BLOCK_RULES),
     'gaps': dict(_TERRAIN_RULES, num_platforms=v.NONNEGATIVE_INT,
                  first_gap=v.NONNEGATIVE_RANGE,
                  platform_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),

@@ -59,6 +59,18 @@ def capture(walker, physics, ground_height):
   return qpos, np.array(joints.qvel, dtype=float)
 
 
+def penetration(walker, physics, qpos):
+  """How deep (m) the walker, set to `qpos` in `physics` (flat ground),
+  sits inside what it touches; 0 without contact. Restores nothing:
+  `physics` is a scratch environment's."""
+  physics.bind(walker.all_joints).qpos = qpos
+  physics.forward()
+  data = physics.data
+  if not data.ncon:
+    return 0.0
+  return float(max(0.0, -np.min(data.contact.dist[:data.ncon])))
+
+
 def read(path, num_joints):
   """Reads and checks a start-state file; `ConfigError` names what is wrong."""
   path = os.fspath(path)

@@ -10,8 +10,9 @@ probability of improvement between methods; then per method the env steps
 its runs took to reach each of --thresholds, with the options' pre-training
 steps beside them; with --adaptation, the terrain benchmark's table (return
 at --at_steps, env steps to --fractions_of_best of the best method's final
-return); then, for evaluations that counted them, where the flips happen: near a block, at a switch of option, with the base rates and
-the options' usage) and <out>_curves.png (evaluation return vs env steps,
+return); then, for evaluations that counted them, where the flips
+happen: near a block, at a switch of option, with the base rates and the
+options' usage) and <out>_curves.png (evaluation return vs env steps,
 mean over seeds with a 95% bootstrap band).
 
 A method is an agent, its variant (fine-tuned or interruptible options)
@@ -221,10 +222,11 @@ def _steps_to_reach_cell(run_dirs, threshold):
 
 def return_at(run_dir, step):
   """The run's evaluation return at `step` env steps (eval.csv, linearly
-  interpolated); None if the run did not get that far."""
+  interpolated); None outside its evaluations (before the first, after the
+  last)."""
   from launch import plot  # pylint: disable=g-import-not-at-top
   steps, returns = plot.read_curve(run_dir)
-  if not steps.size or step > steps[-1]:
+  if not steps.size or not steps[0] <= step <= steps[-1]:
     return None
   return float(np.interp(step, steps, returns))
 
@@ -232,7 +234,10 @@ def return_at(run_dir, step):
 def final_return(run_dir):
   """The run's last evaluation return during training (eval.csv)."""
   from launch import plot  # pylint: disable=g-import-not-at-top
-  return float(plot.read_curve(run_dir)[1][-1])
+  returns = plot.read_curve(run_dir)[1]
+  if not returns.size:
+    raise ValueError(f'{run_dir}: eval.csv has no evaluation yet')
+  return float(returns[-1])
 
 
 def adaptation_table(groups, at_steps, fractions):
@@ -245,6 +250,9 @@ def adaptation_table(groups, at_steps, fractions):
   finals = {m: np.mean([final_return(d) for d in dirs]) for m, dirs in by_method.items()}
   best_method = max(finals, key=finals.get)
   best = finals[best_method]
+  if best <= 0:
+    raise ValueError(f'best final return {best:.1f} ({best_method}): fractions of it '
+                     'need a positive best')
   at_header = ' | '.join(f'return at {s:,}' for s in at_steps)
   reach_header = ' | '.join(f'{f:.0%} of best ({f * best:.0f})' for f in fractions)
   lines = [f'Best final return: {best:.1f} ({best_method}).', '',
@@ -337,11 +345,14 @@ def main():
                'the pre-training steps of the options come on top.\n\n'
                + steps_table(groups, numbers['thresholds']))
   if args.adaptation:
+    try:
+      adaptation = adaptation_table(groups, [int(s) for s in numbers['at_steps']],
+                                    numbers['fractions_of_best'])
+    except ValueError as e:
+      parser.exit(2, f'error: {e}\n')
     markdown += ('\nAdaptation speed (mean evaluation return during training at given '
                  'env steps; env steps to fractions of the best method\'s final return, '
-                 'median over the runs that reach it):\n\n'
-                 + adaptation_table(groups, [int(s) for s in numbers['at_steps']],
-                                    numbers['fractions_of_best']))
+                 'median over the runs that reach it):\n\n' + adaptation)
   flips = flips_table(groups)
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '

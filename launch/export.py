@@ -14,7 +14,6 @@ unless every evaluation succeeds.
 """
 
 import ast
-
 import hashlib
 import json
 import os
@@ -28,6 +27,7 @@ from absl import flags
 import torch
 
 from agents import checkpoint
+from hier_composer import check_settings
 from launch import cli
 from launch import rollouts
 from launch import run_folder
@@ -68,13 +68,17 @@ def parse_also_on(entry):
 
 
 def export(workdir, out, episodes, seed, also_on=()):
+  also_on = {entry: parse_also_on(entry) for entry in also_on}
+  for entry, (task, overrides) in also_on.items():  # before any evaluation
+    check_settings(task, overrides, prefix=f'--also_on={entry!r}: {task}')
   source = os.path.join(workdir, run_folder.CHECKPOINT)
   payload = checkpoint.load(source)
   payload['state'] = policy_only(payload['state'])
-  also_on = {entry: parse_also_on(entry) for entry in also_on}
-  # Evaluated from a temporary file beside `out`, renamed into place with
-  # its card only when every evaluation has succeeded.
+  # Evaluated from a temporary file beside `out`; the checkpoint and its
+  # card are renamed into place together once every evaluation succeeded.
   staged = f'{out}.export.{os.getpid()}'
+  card_path = os.path.splitext(out)[0] + '.json'
+  staged_card = f'{card_path}.export.{os.getpid()}'
   try:
     checkpoint.save(staged, payload)
     summary = rollouts.evaluate_checkpoint(staged, episodes, seed)
@@ -100,11 +104,13 @@ def export(workdir, out, episodes, seed, also_on=()):
     if others:
       card['also_evaluated_on'] = {entry: dict(_evaluation(other), returns=other['returns'])
                                    for entry, other in others.items()}
+    run_folder.write_json(staged_card, card)
     os.replace(staged, out)
+    os.replace(staged_card, card_path)
   finally:
-    if os.path.exists(staged):
-      os.remove(staged)
-  run_folder.write_json(os.path.splitext(out)[0] + '.json', card)
+    for path in (staged, staged_card):
+      if os.path.exists(path):
+        os.remove(path)
   return card
 
 

@@ -73,9 +73,16 @@ def make_options(agent_config, env):
 def make_environment(config, seed, explore=False):
   """The task's environment, on its own; for an agent that uses options,
   wrapped in the option layer over options loaded from their checkpoints.
-  `explore`: options that follow a learner explore (training)."""
-  env = hier_composer.load(config.task.name, random_state=seed,
-                           **tasks.load_kwargs(config.task))
+  `explore`: the training environment (options that follow a learner
+  explore). Start-state diversity is a training curriculum: every other
+  environment (evaluation during training, launch/evaluate.py, cards,
+  sweeps) starts from the standing pose."""
+  settings = tasks.load_kwargs(config.task)
+  if settings.get('start_states'):
+    settings['start_states'] = resolve_path(settings['start_states'])
+  if not explore:
+    settings['start_state_probability'] = 0.0
+  env = hier_composer.load(config.task.name, random_state=seed, **settings)
   if AGENTS[config.agent.name].uses_options:
     env = OptionEnvironment(env, make_options(config.agent, env),
                             config.agent.steps_per_option, config.agent.option_discount,

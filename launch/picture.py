@@ -32,7 +32,8 @@ def main(argv):
   f = flags.FLAGS
   with cli.one_line_errors():
     cli.check_writable('--out', f.out)
-    env = hier_composer.load(f.task, random_state=0)
+    course = 'layout' in hier_composer.TASK_DEFAULTS.get(f.task, {})
+    env = hier_composer.load(f.task, random_state=0, **({'layout': 'train'} if course else {}))
     env.reset()
     frame = render.course_frame(env, height=240, width=640, distance=f.distance,
                                 lookahead=f.lookahead)

@@ -11,6 +11,7 @@ import numpy as np
 from agents import checkpoint
 from agents.observations import describe_environment
 from agents.options import OptionEnvironment
+import hier_composer
 from hier_composer import render
 from hier_composer import start_states
 from hier_composer.environment import Environment
@@ -164,24 +165,32 @@ def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=Non
 
 
 KEEP = ('all', 'upside_down')  # which harvested states to keep
+MAX_PENETRATION = 0.01  # m: a harvested state deeper in flat ground is left out
 
 
 def harvest_states(path, task_name, task_overrides, episodes, every, keep, seed):
   """Start states (hier_composer/start_states.py) from `episodes` rollouts
   of checkpoint `path` on `task_name` (with `task_overrides`): every
   `every`-th env step's state, all of them or (`keep='upside_down'`) those
-  lying on the back. Returns (qpos list, qvel list, upside-down flags)."""
+  lying on the back. States over a pit, and states that would start inside
+  flat ground (a torso over a block, feet on the floor), are left out.
+  Returns (qpos list, qvel list, upside-down flags)."""
   if keep not in KEEP:
     raise ValueError(f'keep={keep!r}: expected one of {KEEP}')
   agent, env, _ = load_agent(path, task_name, task_overrides, seed)
+  flat = hier_composer.load('run', random_state=0)  # where the states will start
+  flat.reset()
   qpos, qvel, upside_down = [], [], []
 
   def record(low_level, _):
     physics, task = low_level.physics, low_level.task
     flipped = bool(task.walker.is_upside_down(physics))
-    if keep == 'upside_down' and not flipped:
+    ground = task.ground_height(physics)
+    if (keep == 'upside_down' and not flipped) or ground < 0:
       return
-    q, v = start_states.capture(task.walker, physics, task.ground_height(physics))
+    q, v = start_states.capture(task.walker, physics, ground)
+    if start_states.penetration(flat.task.walker, flat.physics, q) > MAX_PENETRATION:
+      return
     qpos.append(q)
     qvel.append(v)
     upside_down.append(flipped)

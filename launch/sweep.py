@@ -42,8 +42,10 @@ from absl import app
 from absl import flags
 from absl import logging
 
+from hier_composer import check_settings
 from hier_composer import LAYOUTS
 from launch import cli
+from launch import factory
 from launch import loop
 from launch import rollouts
 from launch import run_folder
@@ -73,15 +75,22 @@ def load_sweep(path):
   for key, value in DEFAULTS.items():
     if key not in sweep:
       sweep[key] = value
+  # Checked now, not after hours of training: the evaluations' settings
+  # and the agents that agent_overrides names.
   for entry in sweep.evaluate_on:
-    evaluation_overrides(entry, path)
+    settings = dict(sweep.evaluate_overrides, **evaluation_overrides(entry, path))
+    check_settings(sweep.task, settings, prefix=f'sweep file {path}: evaluation {entry!r}: task')
+  for agent in sweep.agent_overrides:
+    if agent not in factory.AGENTS:
+      raise ConfigError(f'sweep file {path}: agent_overrides names {agent!r}: expected '
+                        f'one of {sorted(factory.AGENTS)}')
   return sweep
 
 
 def evaluation_overrides(entry, sweep_path=None):
   """The task settings of an `evaluate_on` entry ('shifted', 'train@7')."""
   layout, at, seed = str(entry).partition('@')
-  if layout not in LAYOUTS or (at and not seed.isdigit()):
+  if layout not in LAYOUTS or (at and not re.fullmatch('[0-9]+', seed)):
     raise ConfigError(f'sweep file {sweep_path}: evaluate_on entry {entry!r}: expected a '
                       f'layout of {list(LAYOUTS)}, optionally @<layout seed> (e.g. train@7)')
   return dict(layout=layout, **({'train_layout_seed': int(seed)} if at else {}))

@@ -46,6 +46,17 @@ def test_off_by_default_and_probability_zero_leave_the_episode_unchanged(tmp_pat
       first_observations(), first_observations(start_states=path, start_state_probability=0.0))
 
 
+def test_penetration_measures_how_deep_a_state_sits_in_the_ground():
+  env = hier_composer.load('run', random_state=0)
+  env.reset()
+  walker, physics = env.task.walker, env.physics
+  standing = np.zeros(_NUM_JOINTS)
+  assert start_states.penetration(walker, physics, standing) < 0.01
+  sunk = standing.copy()
+  sunk[1] = -0.5  # the torso 0.5 m lower: the legs deep in the floor
+  assert start_states.penetration(walker, physics, sunk) > 0.1
+
+
 def test_a_state_keeps_its_height_above_the_ground_it_was_captured_on():
   env = hier_composer.load('obstacles', random_state=0, num_blocks=1, first_block=(1.0, 1.0),
                            block_height=(0.3, 0.3), block_length=(4.0, 4.0))
@@ -86,7 +97,13 @@ def test_harvested_states_restart_the_cheetah_where_the_policy_was(tmp_path):
   qpos, qvel, upside_down = rollouts.harvest_states(
       'checkpoints/report/run.pt', 'obstacles', {'layout': 'random', 'time_limit': 5.0},
       episodes=2, every=10, keep='all', seed=0)
-  assert len(qpos) == len(qvel) == len(upside_down) == 2 * 11  # steps 0, 10, ..., 100
+  # Steps 0, 10, ..., 100 of two episodes, less those that would start
+  # inside flat ground.
+  assert 15 <= len(qpos) == len(qvel) == len(upside_down) <= 2 * 11
+  flat = hier_composer.load('run', random_state=0)
+  flat.reset()
+  assert all(start_states.penetration(flat.task.walker, flat.physics, q)
+             <= rollouts.MAX_PENETRATION for q in qpos)
   qpos, qvel = np.array(qpos), np.array(qvel)
   assert np.all(qpos[:, 0] == 0.0)
   assert qvel[:, 0].max() > 2.0  # captured at speed, not only standing
@@ -98,3 +115,15 @@ def test_harvested_states_restart_the_cheetah_where_the_policy_was(tmp_path):
   matches = [i for i in range(len(qpos)) if np.allclose(joints.qpos, qpos[i])
              and np.allclose(joints.qvel, qvel[i])]
   assert matches
+
+
+def test_only_the_training_environment_starts_from_the_states(tmp_path):
+  from launch import factory  # pylint: disable=g-import-not-at-top
+  from launch.configs import experiment as experiment_config  # pylint: disable=g-import-not-at-top
+  config = experiment_config.get_config('rough', 'ddpg')
+  config.task.start_states = _write(tmp_path / 'states.npz', [_upside_down_state()])
+  config.task.start_state_probability = 1.0
+  for explore, flipped in ((True, True), (False, False)):
+    env = factory.make_environment(config, 0, explore=explore)
+    env.reset()
+    assert bool(env.task.walker.is_upside_down(env.physics)) == flipped

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import hier_composer
+from hier_composer.registry import MIN_GEOM_WINDOW
 from hier_composer.registry import TERRAIN_TASKS
 from hier_composer.tasks import terrain
 
@@ -98,7 +99,7 @@ def test_sparse_reward_pays_once_per_feature_cleared():
   assert dense.step(np.zeros(6)).reward != pytest.approx(0.0)
 
 
-def test_touching_a_pit_floor_ends_the_episode_when_asked():
+def test_touching_a_pit_floor_counts_and_ends_the_episode_when_asked():
   for ends in (True, False):
     # Pits wider than the cheetah is long, so that it drops into one.
     env = _reset('gaps', pit_ends_episode=ends, pit_penalty=1.0, gap_width=(1.5, 1.5))
@@ -113,8 +114,8 @@ def test_touching_a_pit_floor_ends_the_episode_when_asked():
     if ends:
       assert last is not None and last.reward == -1.0 and last.discount == 0.0
       assert env.episode_metrics()['fell_in_gap']
-    else:
-      assert last is None and not env.episode_metrics()['fell_in_gap']
+    else:  # counted, not ended
+      assert last is None and env.episode_metrics()['fell_in_gap']
 
 
 def test_metrics_use_the_terrain_names():
@@ -131,10 +132,13 @@ def test_metrics_use_the_terrain_names():
 
 @pytest.mark.parametrize('task_name', TERRAIN_TASKS)
 def test_the_geom_window_holds_every_feature_near_the_cheetah(task_name):
-  env = _reset(task_name, geom_window=32)
+  # The smallest window allowed, on the densest features each terrain allows.
+  dense = {'hurdles': dict(spacing=(0.5, 0.5)), 'gaps': dict(platform_length=(0.5, 0.5)),
+           'stairs': dict(tread=(0.5, 0.5))}[task_name]
+  env = _reset(task_name, geom_window=MIN_GEOM_WINDOW, **dense)
   arena, physics = env.task.arena, env.physics
   layout = arena.layout
-  assert len(arena.block_geoms) == 32 < layout.num_blocks
+  assert len(arena.block_geoms) == MIN_GEOM_WINDOW < layout.num_blocks
   for x in list(np.linspace(0.0, layout.back[-1] + 5, 60)) + [30.0, 2.0]:  # ahead, then back
     _place(env, x, lift=1.0)
     env.step(np.zeros(6))
@@ -142,6 +146,6 @@ def test_the_geom_window_holds_every_feature_near_the_cheetah(task_name):
     geoms = physics.bind(arena.block_geoms)
     placed = {round(float(p), 6) for p, on in zip(geoms.xpos[:, 0], geoms.contype) if on}
     centres = layout.front + layout.length / 2
-    near = (layout.back >= x - 3.0) & (layout.front <= x + 8.0)
+    near = (layout.back >= x - 1.5) & (layout.front <= x + 3.0)
     for centre in centres[near]:
       assert round(float(centre), 6) in placed, (task_name, x, centre)

@@ -124,7 +124,7 @@ class BlockCourse(Floor):
   def _build(self, num_blocks=60, first_block=6.0, spacing=9.0, height=0.25,
              length=1.0, shift=0.0, layout_seed=None, min_spacing=2.0,
              max_blocks=64, max_height=1.0, max_length=4.0, width=0.8,
-             base_z=0.0, window=None, behind=5.0, name='block_course'):
+             base_z=0.0, window=None, behind=2.0, name='block_course'):
     self._params = dict(num_blocks=num_blocks, first_block=first_block,
                         spacing=spacing, height=height, length=length,
                         shift=shift)

@@ -24,8 +24,12 @@ termination).
 Start-state diversity (hier_composer/start_states.py), also off by default:
 with probability `start_state_probability` an episode begins from one of
 `start_states` (states other policies reached: mid-stride, mid-air,
-upside down), jittered like the standing start. The start line is flat
-ground in every arena of the project.
+upside down), jittered like the standing start. A state's height is
+counted from the ground under the torso where it was captured and restored
+above z = 0, the start line's height in every arena of the project (with
+their default settings no feature reaches the start line). Only the
+training environment uses them (launch/factory.make_environment):
+evaluations start from the standing pose.
 """
 
 import dataclasses

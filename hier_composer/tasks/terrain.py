@@ -14,8 +14,9 @@ beside it:
   `max_obstacle_distance` and the rest 0;
 - two rewards: `dense`, the report's v_x - 0.1|u|^2, and `sparse`, bisk's
   +1 per feature cleared (each counted once);
-- pits: on an arena with a pit floor (`Gaps`), touching it ends the
-  episode if `pit_ends_episode`, with reward -`pit_penalty` for that step;
+- pits: on an arena with a pit floor (`Gaps`), touching it counts as
+  `fell_in_gap` and, if `pit_ends_episode`, ends the episode with reward
+  -`pit_penalty` for that step;
 - the course's metrics under the terrain's names: features cleared, stuck
   on a feature, flips near one, fell in a gap.
 """
@@ -49,7 +50,8 @@ class TerrainCourse(ObstacleCourse):
     self._no_feature = [float(max_obstacle_distance)] + [0.0] * (_PER_FEATURE - 1)
     self._ahead = np.zeros(1 + self._features_ahead * _PER_FEATURE)
     self._cleared = 0
-    self._in_pit = False
+    self._in_pit = False     # touched a pit's floor this episode
+    self._pit_ended = False  # ... and that ended it
     self._terrain_observables = collections.OrderedDict(
         super().task_observables,
         terrain_ahead=observable.Generic(lambda _: self._ahead))
@@ -80,7 +82,7 @@ class TerrainCourse(ObstacleCourse):
     super().initialize_episode(physics, random_state)
     self._ahead = self.terrain_ahead(physics)
     self._cleared = self.features_cleared(physics)
-    self._in_pit = False
+    self._in_pit = self._pit_ended = False
 
   def after_step(self, physics, random_state):
     super().after_step(physics, random_state)
@@ -90,15 +92,17 @@ class TerrainCourse(ObstacleCourse):
     self._cleared = max(cleared, self._cleared)
     if self._sparse and not self._fallen:
       self._reward = float(newly_cleared)
-    if self._pit_ends_episode and self._arena.touches_pit_floor(physics):
+    if self._arena.touches_pit_floor(physics):
       self._in_pit = True
-      self._reward = -self._pit_penalty
+      if self._pit_ends_episode:
+        self._pit_ended = True
+        self._reward = -self._pit_penalty
 
   def should_terminate_episode(self, physics):
-    return super().should_terminate_episode(physics) or self._in_pit
+    return super().should_terminate_episode(physics) or self._pit_ended
 
   def get_discount(self, physics):
-    return 0.0 if self._in_pit else super().get_discount(physics)
+    return 0.0 if self._pit_ended else super().get_discount(physics)
 
   def episode_metrics(self, physics):
     """The course's metrics under the terrain's names, and fell_in_gap."""
