@@ -54,8 +54,11 @@ class Layout:
     return len(self.front)
 
   def covering(self, x):
-    """Mask of the entries whose [front, back] holds x."""
-    return (self.front <= x) & (x <= self.back)
+    """Indices of the entries whose [front, back] holds x: entries never
+    overlap (touching ones share a face), so at most the last two that
+    start at or before x."""
+    i = self.starting_at_or_before(x)
+    return [j for j in (i - 1, i - 2) if j >= 0 and self._back[j] >= x]
 
 
 def keep_apart(front, length, min_spacing, start=0.0):
@@ -177,16 +180,9 @@ class BlockCourse(Floor):
     return False
 
   def ground_height(self, x):
-    """Height of the ground at x: the top of the highest block over it.
-    Blocks are sorted and never overlap (touching ones make steps), so at
-    most the last two starting before x can hold it."""
-    layout = self._layout
-    i = layout.starting_at_or_before(x)
-    height = 0.0
-    for j in (i - 1, i - 2):
-      if j >= 0 and layout.back[j] >= x:
-        height = max(height, float(layout.height[j]))
-    return height
+    """Height of the ground at x: the top of the highest block over it."""
+    return max((float(self._layout.height[j]) for j in self._layout.covering(x)),
+               default=0.0)
 
   def base_random_state(self, random_state):
     """Where the base layout is drawn from: the fixed layout seed's own

@@ -72,10 +72,7 @@ class Gaps(BlockCourse):
 
   def ground_height(self, x):
     """0 on a platform, -pit_depth over a pit (and behind the start)."""
-    platforms = self.layout
-    i = platforms.starting_at_or_before(x) - 1
-    on_platform = i >= 0 and platforms.back[i] >= x
-    return 0.0 if on_platform else -self._pit_depth
+    return 0.0 if self.layout.covering(x) else -self._pit_depth
 
   def draw_layout(self, random_state):
     base_random_state = self.base_random_state(random_state)

@@ -94,7 +94,7 @@ class ObstacleCourse(Locomotion):
 
   def is_over_block(self, physics):
     """Over one of the arena's features (a block, a step, a pit)."""
-    return bool(np.any(self._arena.features.covering(self.torso_com_x(physics))))
+    return bool(self._arena.features.covering(self.torso_com_x(physics)))
 
   def is_stuck_on_block(self, physics):
     """Over a block and (nearly) no progress within the last stuck_window."""
