@@ -30,36 +30,63 @@ import shutil
 import numpy as np
 
 from launch import run_folder
+from launch.configs.dqn_meta import ROUGH_LIBRARY
 from launch import stats
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
                'episodes.csv')
 REPORT_LIBRARY_FOLDERS = {'checkpoints', os.path.join('checkpoints', 'report')}
+LIBRARIES = {'rough': ROUGH_LIBRARY}
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
 
 
-def _agent_config(run_dir):
+def _run_config(run_dir):
   path = os.path.join(run_dir, 'config.json')
   if not os.path.exists(path):
-    return {}
+    return {'agent': {}, 'task': {}}
   with open(path) as f:
-    return json.load(f)['agent']
+    return json.load(f)
+
+
+def _library_name(option_paths):
+  """'' for the report's library (in checkpoints/report/, or checkpoints/
+  before it moved there); a library's folder name when the options are all
+  of that folder's default library ('rough'); else the options' file names
+  ('run_rough_ss,jump_far_rough,run_td3'), so that an ablation which swaps
+  one option gets a row of its own."""
+  if not option_paths:
+    return ''
+  folders = {os.path.dirname(p) for p in option_paths}
+  if folders <= REPORT_LIBRARY_FOLDERS:
+    return ''
+  for name, library in LIBRARIES.items():
+    if list(option_paths) == list(library):
+      return name
+  return ','.join(os.path.splitext(os.path.basename(p))[0] for p in option_paths)
 
 
 def method_name(run_dir, spec):
-  """E.g. 'dqn_meta+finetune (trained on train)'; options from a library
-  other than the report's (checkpoints/report/, checkpoints/ before it
-  moved there) add its folder: 'dqn_meta[rough]'."""
-  agent = _agent_config(run_dir)
+  """E.g. 'dqn_meta+finetune (trained on train)': the agent, the options'
+  library when it is not the report's ('dqn_meta[rough]'), then each switch
+  that makes a variant: fine-tuned or interruptible options, TD3's switches
+  on DDPG, a fall ending the training episode, harvested start states."""
+  config = _run_config(run_dir)
+  agent, task = config['agent'], config.get('task', {})
   name = spec['agent']
-  folders = {os.path.dirname(p) for p in agent.get('option_paths') or ()}
-  if folders and not folders <= REPORT_LIBRARY_FOLDERS:
-    name += f"[{','.join(sorted(os.path.basename(f) for f in folders))}]"
+  library = _library_name(agent.get('option_paths'))
+  if library:
+    name += f'[{library}]'
   if agent.get('finetune', {}).get('enabled'):
     name += '+finetune'
   if agent.get('interrupt_every'):
     name += f"+interrupt{agent['interrupt_every']}"
+  if agent.get('twin_critics'):
+    name += '+td3'
+  if task.get('fall_ends_episode'):
+    name += '+fall_ends'
+  if task.get('start_state_probability'):
+    name += '+start_states'
   return f"{name} (trained on {spec['layout']})" if spec['layout'] else name
 
 
@@ -176,7 +203,7 @@ def pretraining_env_steps(run_dir):
   without options, None when a card is missing."""
   from launch import factory  # pylint: disable=g-import-not-at-top
   total = 0
-  for path in _agent_config(run_dir).get('option_paths') or ():
+  for path in _run_config(run_dir)['agent'].get('option_paths') or ():
     card = factory.resolve_path(os.path.splitext(path)[0] + '.json')
     if not os.path.exists(card):
       return None

@@ -6,14 +6,15 @@ import os
 import pytest
 
 from launch import aggregate
+from launch.configs.dqn_meta import ROUGH_LIBRARY
 
 
-def _fake_run(sweep_dir, name, agent, layout, returns_by_layout, agent_config=None):
+def _fake_run(sweep_dir, name, agent, layout, returns_by_layout, agent_config=None, task=None):
   run_dir = sweep_dir / name
   run_dir.mkdir(parents=True)
   (run_dir / 'run.json').write_text(json.dumps({'agent': agent, 'layout': layout}))
   if agent_config is not None:
-    (run_dir / 'config.json').write_text(json.dumps({'agent': agent_config}))
+    (run_dir / 'config.json').write_text(json.dumps({'agent': agent_config, 'task': task or {}}))
   for eval_layout, returns in returns_by_layout.items():
     (run_dir / f'eval_{eval_layout}.json').write_text(json.dumps(
         {'returns': returns, 'distance_mean': 10.0, 'blocks_cleared_mean': 1.0,
@@ -111,14 +112,24 @@ def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
 
 def test_a_library_other_than_the_reports_names_its_method(tmp_path):
   meta = {'name': 'dqn_meta', 'steps_per_option': 10, 'interrupt_every': 0,
-          'finetune': {'enabled': False},
-          'option_paths': ['checkpoints/rough/a.pt', 'checkpoints/rough/b.pt']}
+          'finetune': {'enabled': False}, 'option_paths': list(ROUGH_LIBRARY)}
+  swapped = ['checkpoints/rough/run_rough_ss.pt'] + list(ROUGH_LIBRARY[1:])
   _fake_run(tmp_path / 'new', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta)
   _fake_run(tmp_path / 'old', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
             dict(meta, option_paths=['checkpoints/run.pt']))
-  groups = aggregate.collect([tmp_path / 'new', tmp_path / 'old'])
-  assert sorted(m for m, _ in groups) == ['dqn_meta (trained on train)',
-                                          'dqn_meta[rough] (trained on train)']
+  _fake_run(tmp_path / 'swapped', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
+            dict(meta, option_paths=swapped))
+  _fake_run(tmp_path / 'fall', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta,
+            task={'fall_ends_episode': True})
+  _fake_run(tmp_path / 'td3', 's0', 'ddpg', 'train', {'train': [1, 2]},
+            {'name': 'ddpg', 'twin_critics': True})
+  groups = aggregate.collect([tmp_path / d for d in ('new', 'old', 'swapped', 'fall', 'td3')])
+  assert sorted(m for m, _ in groups) == [
+      'ddpg+td3 (trained on train)',
+      'dqn_meta (trained on train)',
+      'dqn_meta[rough] (trained on train)',
+      'dqn_meta[rough]+fall_ends (trained on train)',
+      'dqn_meta[run_rough_ss,jump_far_rough,run_td3] (trained on train)']
 
 
 def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_path):
