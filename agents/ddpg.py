@@ -220,6 +220,22 @@ class DDPG:
     if 'replay' in state:
       self.replay.load_state_dict(state['replay'])
 
+  def load_networks(self, state, source):
+    """Starts from the networks of a DDPG `state` (a checkpoint's, whose
+    path `source` names in errors): actor, critic(s) and their targets;
+    optimizers, replay and counters stay fresh. A missing network or one of
+    other shapes is a CheckpointError."""
+    for name in self.network_names():
+      if name not in state:
+        raise checkpoint.CheckpointError(
+            f'{source}: holds no {name!r} network (twin_critics differs?)')
+      try:
+        getattr(self, name).load_state_dict(state[name])
+      except RuntimeError as e:
+        first = str(e).strip().splitlines()[-1].strip()
+        raise checkpoint.CheckpointError(
+            f'{source}: its {name} does not fit this agent ({first})') from None
+
   def network_names(self):
     """The attributes holding networks (a checkpoint's keys for them)."""
     names = ('actor', 'critic', 'actor_target', 'critic_target')

@@ -36,8 +36,7 @@ def option_learner(option, finetune, observation_spec, action_spec, seed):
                 random_steps=0, learning_starts=finetune.learning_starts)
   learner = DDPG(observation_spec, action_spec, config, seed,
                  observation_keys=option.observation_keys)
-  for name in learner.network_names():
-    getattr(learner, name).load_state_dict(payload['state'][name])
+  learner.load_networks(payload['state'], f'option {option.name!r}')
   if learner.param_noise is not None and payload['state'].get('param_noise'):
     learner.param_noise.load_state_dict(payload['state']['param_noise'])
     learner.param_noise.perturb(learner.actor, learner.generator)

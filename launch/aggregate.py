@@ -70,7 +70,7 @@ def method_name(run_dir, spec):
   """E.g. 'dqn_meta+finetune (trained on train)': the agent, the options'
   library when it is not the report's ('dqn_meta[rough]'), then each switch
   that makes a variant: fine-tuned or interruptible options, TD3's switches
-  on DDPG, a fall ending the training episode, harvested start states."""
+  on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, harvested start states."""
   config = _run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
   name = spec['agent']
@@ -83,6 +83,8 @@ def method_name(run_dir, spec):
     name += f"+interrupt{agent['interrupt_every']}"
   if agent.get('twin_critics'):
     name += '+td3'
+  if agent.get('warm_start'):
+    name += '+transfer'
   if task.get('fall_ends_episode'):
     name += '+fall_ends'
   if task.get('start_state_probability'):
@@ -198,12 +200,13 @@ def env_steps_to_reach(run_dir, threshold):
 
 
 def pretraining_env_steps(run_dir):
-  """Env steps that trained the run's options, from their checkpoint cards
-  (<checkpoint>.json, found as the options find their checkpoints): 0
-  without options, None when a card is missing."""
+  """Env steps that trained the run's options or the checkpoint it was
+  warm-started from, from their cards (<checkpoint>.json, found as the
+  checkpoints are): 0 without either, None when a card is missing."""
   from launch import factory  # pylint: disable=g-import-not-at-top
+  agent = _run_config(run_dir)['agent']
   total = 0
-  for path in _run_config(run_dir)['agent'].get('option_paths') or ():
+  for path in list(agent.get('option_paths') or ()) + [p for p in [agent.get('warm_start')] if p]:
     card = factory.resolve_path(os.path.splitext(path)[0] + '.json')
     if not os.path.exists(card):
       return None

@@ -7,6 +7,8 @@ import types
 
 import hier_composer
 
+from agents import checkpoint
+
 from agents.a2c import A2C
 from agents.ddpg import DDPG
 from agents.dqn import DQN
@@ -104,3 +106,20 @@ def make_agent(config, env, seed, also_acting_in=()):
   for other in also_acting_in:
     agent.attach(other.options)
   return agent
+
+
+def warm_start(agent, config):
+  """Transfer: `agent` (a fresh DDPG) starts from the networks of the
+  checkpoint `config.agent.warm_start` names. Its observation entries must
+  be the ones that checkpoint read: on a task that offers more, name them
+  in `config.agent.observation_keys`."""
+  path = resolve_path(config.agent.warm_start)
+  payload = checkpoint.load(path, agent=config.agent.name)
+  saved = payload['env']['observation']
+  reads = agent.flatten.describe()
+  if saved['shapes'] != reads['shapes'] or saved.get('keys', list(saved['shapes'])) != reads['keys']:
+    raise checkpoint.CheckpointError(
+        f'config.agent.warm_start={config.agent.warm_start}: the checkpoint read '
+        f"observations {list(saved['shapes'])}, this agent reads {reads['keys']}: set "
+        "config.agent.observation_keys to the checkpoint's, in its order")
+  agent.load_networks(payload['state'], f'config.agent.warm_start={config.agent.warm_start}')

@@ -182,6 +182,8 @@ def _run_locked(config, workdir, resume, command):
     checkpoint.set_numpy_rng_state(eval_env.random_state, progress.pop('eval_env_rng'))
     torch.set_rng_state(progress.pop('torch_rng'))
     logging.info('resumed %s at step %d', workdir, progress['step'])
+  elif config.agent.get('warm_start'):
+    factory.warm_start(agent, config)
   # Rows logged after the checkpoint (or, without one, every row) will be
   # logged again.
   for name in (run_folder.EPISODES_CSV, run_folder.EVAL_CSV):

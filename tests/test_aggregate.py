@@ -85,6 +85,11 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
   assert aggregate.env_steps_to_reach(run, 121) is None
   assert aggregate.pretraining_env_steps(run) == 3500
   assert aggregate.pretraining_env_steps(tmp_path / 'sweep' / 'd0') == 0
+  _fake_run(tmp_path / 'transfer', 'd1', 'ddpg', 'train', {'train': [1]},
+            {'name': 'ddpg', 'warm_start': 'checkpoints/a.pt'})
+  assert aggregate.pretraining_env_steps(tmp_path / 'transfer' / 'd1') == 1000
+  assert [m for m, _ in aggregate.collect(tmp_path / 'transfer')] == [
+      'ddpg+transfer (trained on train)']
   markdown = aggregate.steps_table(aggregate.collect(tmp_path / 'sweep'), [100, 200])
   assert '| ddpg (trained on train) | 1 | 0 | 2,000 (1/1) | 2,000 (1/1) |' in markdown
   assert '| dqn_meta (trained on train) | 2 | 3,500 | 2,500 (2/2) | not reached (0/2) |' in markdown

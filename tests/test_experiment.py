@@ -233,3 +233,22 @@ def test_config_validation_names_the_key():
   config.eval_every = 0
   with pytest.raises(ConfigError, match='config.eval_every=0'):
     experiment_config.validate(config)
+
+
+def test_warm_start_begins_from_the_checkpoints_networks_on_another_task(tmp_path, tiny_ddpg_run):
+  source = checkpoint.load(os.path.join(tiny_ddpg_run, run_folder.CHECKPOINT))
+  config = tiny_config(task='obstacles', steps=100)
+  config.agent.update(warm_start=os.fspath(tiny_ddpg_run / run_folder.CHECKPOINT),
+                      random_steps=100, learning_starts=1000)  # no update in this run
+  with pytest.raises(checkpoint.CheckpointError, match='set config.agent.observation_keys'):
+    loop.run_experiment(config, tmp_path / 'all_keys')
+  config.agent.observation_keys = tuple(source['env']['observation']['keys'])
+  loop.run_experiment(config, tmp_path / 'transfer')
+  state = _state(tmp_path / 'transfer')
+  for name in ('actor', 'critic', 'actor_target', 'critic_target'):
+    for key, tensor in source['state'][name].items():
+      assert torch.equal(state[name][key], tensor), (name, key)
+  assert state['updates'] == 0 and state['steps'] == 100
+  config.agent.hidden_sizes = (16, 16)
+  with pytest.raises(checkpoint.CheckpointError, match='its actor does not fit this agent'):
+    loop.run_experiment(config, tmp_path / 'other_sizes')

@@ -35,6 +35,7 @@ class ObstacleCourse(Locomotion):
     self._near_block_distance = float(near_block_distance)
     self._flips_near_block = self._steps_near_block = 0
     self._recent_x = collections.deque()
+    self._torso_x = 0.0
     self._nearest = np.array([self._max_obstacle_distance, 0.0])
     # Both read the value computed once per control step (after_step).
     self._obstacle_observables = collections.OrderedDict(
@@ -79,7 +80,7 @@ class ObstacleCourse(Locomotion):
   def after_step(self, physics, random_state):
     flips = self.flips
     super().after_step(physics, random_state)
-    x = self.torso_com_x(physics)
+    x = self._torso_x = self.torso_com_x(physics)  # for subclasses' after_step
     self._arena.follow(physics, x)
     self._nearest, closest = self._locate(x)
     self._recent_x.append(x)

@@ -62,9 +62,11 @@ class TerrainCourse(ObstacleCourse):
     return self._terrain_observables
 
   def terrain_ahead(self, physics):
-    """The `terrain_ahead` observation for the torso's current position
-    (plain floats: a few features, read every control step)."""
-    x = self.torso_com_x(physics)
+    """The `terrain_ahead` observation for the torso's current position."""
+    return self._terrain_ahead_at(self.torso_com_x(physics))
+
+  def _terrain_ahead_at(self, x):
+    """(Plain floats: a few features, read every control step.)"""
     features = self._arena.features
     ground = self._arena.ground_height(x)
     values = [ground]
@@ -86,8 +88,8 @@ class TerrainCourse(ObstacleCourse):
 
   def after_step(self, physics, random_state):
     super().after_step(physics, random_state)
-    self._ahead = self.terrain_ahead(physics)
-    cleared = self.features_cleared(physics)
+    self._ahead = self._terrain_ahead_at(self._torso_x)
+    cleared = self._arena.features.ending_before(self._torso_x)
     newly_cleared = max(cleared - self._cleared, 0)
     self._cleared = max(cleared, self._cleared)
     if self._sparse and not self._fallen:

@@ -34,6 +34,10 @@ def get_config():
       param_noise_adaptation=1.01,
       param_noise_adapt_every=50,
       observation_keys=config_dict.placeholder(tuple),  # None: every key
+      # Transfer: a DDPG checkpoint (a run's or an export) whose actor,
+      # critic(s) and targets the agent starts from; it then reads the
+      # observations that checkpoint read (unless observation_keys says).
+      warm_start='',
   ))
 
 
@@ -61,6 +65,7 @@ RULES = dict(
     param_noise_adaptation=v.Rule('a finite number > 1', lambda x: v.POSITIVE.accepts(x) and x > 1),
     param_noise_adapt_every=v.POSITIVE_INT,
     observation_keys=v.optional(v.STRINGS),
+    warm_start=v.STRING,
 )
 
 
