@@ -17,6 +17,11 @@ A sweep file defines `get_sweep()` returning a ConfigDict:
     evaluate_on       layouts on which each finished run is also evaluated:
                       'train', 'shifted', 'random', or 'train@7' for the
                       fixed layout of another layout seed (train_layout_seed=7)
+    arms              {arm name: {'agent': name, 'overrides': {...}}}: with
+                      'arm': [names] in the grid, each run takes its arm's
+                      agent and overrides (after the two above), so one
+                      sweep compares variants of one agent (frozen and
+                      fine-tuned options, scratch and transfer)
     evaluate_episodes episodes of each of those evaluations
     evaluate_overrides task settings for those evaluations (e.g. a run that
                       trained with fall_ends_episode evaluated without it)
@@ -55,7 +60,7 @@ from launch.configs.experiment import ConfigError
 RUN_SPEC = 'run.json'
 
 
-DEFAULTS = dict(grid={}, overrides={}, agent_overrides={}, evaluate_on=(),
+DEFAULTS = dict(grid={}, overrides={}, agent_overrides={}, arms={}, evaluate_on=(),
                 evaluate_episodes=100,
                 evaluate_overrides={},
                 evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0)
@@ -84,6 +89,14 @@ def load_sweep(path):
     if agent not in factory.AGENTS:
       raise ConfigError(f'sweep file {path}: agent_overrides names {agent!r}: expected '
                         f'one of {sorted(factory.AGENTS)}')
+  for name, arm in sweep.arms.items():
+    if arm.get('agent') not in factory.AGENTS:
+      raise ConfigError(f"sweep file {path}: arm {name!r} has agent {arm.get('agent')!r}: "
+                        f'expected one of {sorted(factory.AGENTS)}')
+  for name in sweep.grid.get('arm', ()):
+    if name not in sweep.arms:
+      raise ConfigError(f'sweep file {path}: the grid names arm {name!r}: the sweep\'s '
+                        f'arms are {sorted(sweep.arms)}')
   return sweep
 
 
@@ -139,15 +152,18 @@ def expand(sweep):
 
 
 def build_config(sweep, assignment):
-  agent = assignment.get('agent', sweep.agent)
+  arm = sweep.arms[assignment['arm']] if 'arm' in assignment else {}
+  agent = arm.get('agent') or assignment.get('agent', sweep.agent)
   task = assignment.get('task', sweep.task)
   config = experiment_config.get_config(task, agent)
   for path, value in _flatten(sweep.overrides).items():
     _set(config, path, value)
   for path, value in _flatten(sweep.agent_overrides.get(agent, {})).items():
     _set(config, f'agent.{path}', value)
+  for path, value in _flatten(arm.get('overrides', {})).items():
+    _set(config, path, value)
   for path, value in assignment.items():
-    if path not in ('agent', 'task'):
+    if path not in ('agent', 'task', 'arm'):
       _set(config, path, value)
   experiment_config.validate(config)
   return config
@@ -163,7 +179,8 @@ def run_one(sweep, name, assignment, sweep_dir):
   run_dir = os.path.join(sweep_dir, name)
   config = build_config(sweep, assignment)
   run_folder.write_json(os.path.join(run_dir, RUN_SPEC), {
-      'name': name, 'assignment': assignment, 'agent': config.agent.name,
+      'name': name, 'assignment': assignment, 'arm': assignment.get('arm'),
+      'agent': config.agent.name,
       'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed})
   loop.run_experiment(config, run_dir, resume=True,
                       command=f'python launch/sweep.py ({name})')

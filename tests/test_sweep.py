@@ -85,6 +85,33 @@ def test_a_bad_override_is_named(tmp_path):
     sweep.build_config(spec, sweep.expand(spec)[0][1])
 
 
+@pytest.mark.parametrize('terrain', ['hurdles', 'gaps', 'stairs', 'rough'])
+def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain):
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', f'adapt_{terrain}.py'))
+  configs = {name: sweep.build_config(spec, a) for name, a in sweep.expand(spec)}
+  assert len(configs) == 30 and all(c.task.name == terrain and c.task.layout == 'train'
+                                     and c.total_steps == 200_000 for c in configs.values())
+  finetune = configs['arm=meta_rough_finetune-seed=3']
+  assert finetune.agent.name == 'dqn_meta' and finetune.agent.finetune.enabled
+  assert finetune.seed == 3
+  assert not configs['arm=meta_report-seed=0'].agent.finetune.enabled
+  assert 'report' in configs['arm=meta_report-seed=0'].agent.option_paths[0]
+  scratch, transfer = configs['arm=ddpg-seed=0'].agent, configs['arm=ddpg_transfer-seed=0'].agent
+  assert scratch.warm_start == '' and scratch.observation_keys is None
+  assert transfer.warm_start and 'obstacle_distance' in transfer.observation_keys
+  assert 'terrain_ahead' not in transfer.observation_keys
+
+
+def test_a_grid_arm_the_sweep_lacks_is_named(tmp_path):
+  path = tmp_path / 'bad.py'
+  path.write_text('import ml_collections\n'
+                  'def get_sweep():\n'
+                  '  return ml_collections.ConfigDict(dict(agent="ddpg", task="run",\n'
+                  '      grid={"arm": ["a", "b"]}, arms={"a": {"agent": "ddpg"}}))\n')
+  with pytest.raises(ValueError, match="the grid names arm 'b': the sweep's arms are"):
+    sweep.load_sweep(str(path))
+
+
 def test_tiny_sweep_completes_survives_a_kill_and_skips_finished_runs(tmp_path):
   pytest.importorskip('ray')
   sweep_dir = tmp_path / 'smoke'

@@ -3,6 +3,13 @@
 import ml_collections
 
 from launch.configs.dqn_meta import REPORT_LIBRARY
+from launch.configs.dqn_meta import ROUGH_LIBRARY
+
+# The flat baseline trained on the block course, exported (policy-only, with
+# its card): the transfer arm of the adaptation benchmark starts from it.
+COURSE_BASELINE = 'checkpoints/baseline/ddpg_course.pt'
+ADAPTATION_ARMS = ('meta_rough', 'meta_report', 'meta_rough_finetune', 'ddpg',
+                   'ddpg_transfer', 'meta_report_finetune')
 
 
 def meta_variant(total_steps, agent_overrides, eval_every, layouts=('train',),
@@ -31,6 +38,48 @@ def meta_variant(total_steps, agent_overrides, eval_every, layouts=('train',),
       grid=grid,
       overrides=overrides,
       evaluate_on=tuple(evaluate_on),
+      evaluate_episodes=100,
+      cpus=1,
+  ))
+
+
+def _course_observation_keys():
+  """The block course's observation entries, in its order: what the course
+  baseline read (a terrain offers `terrain_ahead` beside them)."""
+  import hier_composer  # pylint: disable=g-import-not-at-top
+  return tuple(hier_composer.load('obstacles').observation_spec())
+
+
+def adaptation(terrain, total_steps=200_000, eval_every=10_000):
+  """The adaptation benchmark on one terrain (docs/terrains.md): each arm of
+  ADAPTATION_ARMS, 5 seeds of `total_steps` env steps on the terrain's fixed
+  training layout, evaluated during training every `eval_every` env steps
+  (the learning curves) and at the end with 100 episodes on it, on shifted
+  layouts and on the fixed layouts of two other layout seeds. The arms: the
+  meta-controller over the rough library and over the report's, frozen and
+  fine-tuned; DDPG from scratch; the course baseline fine-tuned on the
+  terrain (it reads the course's observations only)."""
+  meta = lambda library, finetune: {'agent': 'dqn_meta', 'overrides': {'agent': {
+      'option_paths': library, 'finetune': {'enabled': finetune}}}}
+  arms = {
+      'meta_rough': meta(ROUGH_LIBRARY, False),
+      'meta_report': meta(REPORT_LIBRARY, False),
+      'meta_rough_finetune': meta(ROUGH_LIBRARY, True),
+      'meta_report_finetune': meta(REPORT_LIBRARY, True),
+      'ddpg': {'agent': 'ddpg'},
+      'ddpg_transfer': {'agent': 'ddpg', 'overrides': {'agent': {
+          'warm_start': COURSE_BASELINE,
+          'observation_keys': _course_observation_keys()}}},
+  }
+  return ml_collections.ConfigDict(dict(
+      agent='ddpg',
+      task=terrain,
+      grid={'arm': list(ADAPTATION_ARMS), 'seed': [0, 1, 2, 3, 4]},
+      overrides={'total_steps': total_steps, 'eval_every': eval_every,
+                 'checkpoint_every': 20_000, 'eval_episodes': 5,
+                 'task': {'layout': 'train'}},
+      arms=arms,
+      evaluate_on=('train', 'shifted', 'train@1', 'train@2'),
       evaluate_episodes=100,
       cpus=1,
   ))

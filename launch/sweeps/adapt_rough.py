@@ -1,0 +1,7 @@
+"""The adaptation benchmark on `rough` (launch.sweeps.adaptation)."""
+
+from launch.sweeps import adaptation
+
+
+def get_sweep():
+  return adaptation('rough')
