@@ -300,6 +300,46 @@ def adaptation_table(groups, at_steps, fractions):
   return '\n'.join(lines) + '\n'
 
 
+def ablation_table(groups, reference, baseline=None):
+  """Each method trained on the reference's layout against the `reference`
+  method: its return on `train` and `shifted` (and, with `baseline`, as a
+  multiple of that method's), flips per episode, episodes ending upside
+  down, blocks cleared, and the change in return against the reference
+  with the probability of improvement over it (95% CI), on `train`."""
+  rows = {key: summarize_group(runs) for key, runs in groups.items()}
+  if (reference, 'train') not in rows:
+    raise ValueError(f'ablation reference {reference!r}: no such method evaluated on train; '
+                     f"methods: {sorted({m for m, _ in rows})}")
+  if baseline is not None and (baseline, 'train') not in rows:
+    raise ValueError(f'baseline {baseline!r}: no such method evaluated on train')
+  trained_on = reference[reference.rfind(' (trained on'):]
+  ref = rows[(reference, 'train')]
+  lines = ['| method | runs | train | x baseline | shifted | flips per episode | upside down | '
+           'blocks cleared | change in train return | P(> reference), train [95% CI] |',
+           '|---|---|---|---|---|---|---|---|---|---|']
+  for method in sorted({m for m, l in rows if l == 'train' and m.endswith(trained_on)}):
+    r = rows[(method, 'train')]
+    shifted = rows.get((method, 'shifted'))
+    times = (f"{r['return_mean'] / rows[(baseline, 'train')]['return_mean']:.2f}x"
+             if baseline else '')
+    flips = _mean(groups[(method, 'train')], 'flips_mean') if all(
+        'flips_mean' in run for run in groups[(method, 'train')]) else float('nan')
+    if method == reference:
+      change, improvement = 'reference', ''
+    else:
+      low, high = stats.probability_of_improvement_ci(r['per_run'], ref['per_run'])
+      change = f"{r['return_mean'] - ref['return_mean']:+.1f}"
+      improvement = (f"{stats.probability_of_improvement(r['per_run'], ref['per_run']):.2f} "
+                     f'[{low:.2f}, {high:.2f}]')
+    lines.append(
+        f"| {method} | {r['runs']} | {r['return_mean']:.1f} +- {r['return_std']:.1f} | "
+        f"{times} | "
+        + (f"{shifted['return_mean']:.1f} +- {shifted['return_std']:.1f}" if shifted else '-')
+        + f" | {flips:.2f} | {r.get('upside_down_mean', float('nan')):.2f} | "
+        f"{r.get('blocks_cleared_mean', float('nan')):.1f} | {change} | {improvement} |")
+  return '\n'.join(lines) + '\n'
+
+
 def curves(groups, out):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
@@ -352,6 +392,11 @@ def main():
   parser.add_argument('--fractions_of_best', default='0.5,0.9',
                       help='comma-separated fractions of the best final return for the '
                       'adaptation table')
+  parser.add_argument('--ablation_reference',
+                      help='add the ablation table: every method trained on the same '
+                      'layout against this one, e.g. "dqn_meta[rough] (trained on train)"')
+  parser.add_argument('--baseline', help='with --ablation_reference: the method whose '
+                      'train return the table gives multiples of')
   parser.add_argument('--archive', help='also copy the runs\' small files to '
                       '<archive>/<sweep folder name>/')
   args = parser.parse_args()
@@ -383,6 +428,13 @@ def main():
     markdown += ('\nAdaptation speed (mean evaluation return during training at given '
                  'env steps; env steps to fractions of the best method\'s final return, '
                  'median over the runs that reach it):\n\n' + adaptation)
+  if args.ablation_reference:
+    try:
+      ablation = ablation_table(groups, args.ablation_reference, args.baseline)
+    except ValueError as e:
+      parser.exit(2, f'error: {e}\n')
+    markdown += ('\nAblation (100 evaluation episodes per run; the change and the '
+                 'probability of improvement are against the reference row):\n\n' + ablation)
   flips = flips_table(groups)
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '

@@ -154,3 +154,21 @@ def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_p
           '200,000 (1/1) | 200,000 (1/1) |') in markdown
   assert ('| dqn_meta (trained on train) | 2 | 0 | 500.0 (2/2) | '
           'not trained that long | 75,000 (2/2) | 100,000 (1/2) |') in markdown
+
+
+def test_ablation_table_compares_each_method_with_the_reference(tmp_path):
+  for name, agent, returns in (('r0', 'dqn_meta', [10, 30]), ('r1', 'dqn_meta', [20, 40]),
+                               ('b0', 'ddpg', [40, 60])):
+    _fake_run(tmp_path / 'sweep', name, agent, 'train', {'train': returns, 'shifted': returns})
+  _fake_run(tmp_path / 'sweep', 'x0', 'ddpg', 'random', {'train': [0, 0]})  # other layout
+  groups = aggregate.collect(tmp_path / 'sweep')
+  markdown = aggregate.ablation_table(groups, 'dqn_meta (trained on train)',
+                                      baseline='ddpg (trained on train)')
+  rows = markdown.splitlines()[2:]
+  assert rows == [
+      '| ddpg (trained on train) | 1 | 50.0 +- 10.0 | 1.00x | 50.0 +- 10.0 | nan | 0.50 | 1.0 '
+      '| +25.0 | 1.00 [1.00, 1.00] |',
+      '| dqn_meta (trained on train) | 2 | 25.0 +- 11.2 | 0.50x | 25.0 +- 11.2 | nan | 0.50 '
+      '| 1.0 | reference |  |']
+  with pytest.raises(ValueError, match="ablation reference 'nope'"):
+    aggregate.ablation_table(groups, 'nope')
