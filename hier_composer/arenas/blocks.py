@@ -39,6 +39,12 @@ class Layout:
     # and np.searchsorted's call overhead is ten times bisect's.
     object.__setattr__(self, '_front', self.front.tolist())
     object.__setattr__(self, '_back', self.back.tolist())
+    object.__setattr__(self, '_height', self.height.tolist())
+    object.__setattr__(self, '_length', self.length.tolist())
+
+  def entry(self, i):
+    """(front, height, length) of entry i, as plain floats."""
+    return self._front[i], self._height[i], self._length[i]
 
   def starting_at_or_before(self, x):
     """How many entries have front <= x (entries are sorted by x)."""
@@ -181,8 +187,8 @@ class BlockCourse(Floor):
 
   def ground_height(self, x):
     """Height of the ground at x: the top of the highest block over it."""
-    return max((float(self._layout.height[j]) for j in self._layout.covering(x)),
-               default=0.0)
+    covering = self._layout.covering(x)
+    return max(self._layout.entry(j)[1] for j in covering) if covering else 0.0
 
   def base_random_state(self, random_state):
     """Where the base layout is drawn from: the fixed layout seed's own

@@ -38,6 +38,10 @@ from dm_control import composer
 import numpy as np
 
 
+REWARD_TERMS = ('forward_velocity', 'height_squared', 'vertical_velocity', 'abs_pitch',
+                'control')
+
+
 @dataclasses.dataclass(frozen=True)
 class RewardWeights:
   """c1..c5 of the shaped reward (see the module docstring)."""
@@ -84,8 +88,13 @@ class Locomotion(composer.Task):
     self._x_before = 0.0
     self._x_start = 0.0
     self._reward = 0.0
-    self._reward_terms = {}
     self._action = None
+    # The terms the reward weighs, signed: only those with a nonzero weight
+    # are computed each step (on a course the ground height is a search).
+    signs = {'abs_pitch': -1.0, 'control': -1.0}
+    self._weighted_terms = tuple(
+        (signs.get(name, 1.0) * getattr(reward_weights, name), getattr(self, f'_{name}'))
+        for name in REWARD_TERMS if getattr(reward_weights, name))
 
   @property
   def root_entity(self):
@@ -144,14 +153,9 @@ class Locomotion(composer.Task):
     gait['airborne'] += physics.data.ncon == 0  # touching nothing at all
     gait['peak_height'] = max(gait['peak_height'],
                               float(self._walker.torso_height(physics)))
-    self._reward_terms = self.reward_terms(physics)
-    w = self._weights
-    t = self._reward_terms
-    self._reward = (w.forward_velocity * t['forward_velocity']
-                    + w.height_squared * t['height_squared']
-                    + w.vertical_velocity * t['vertical_velocity']
-                    - w.abs_pitch * t['abs_pitch']
-                    - w.control * t['control'])
+    self._reward = 0.0
+    for weight, term in self._weighted_terms:
+      self._reward += weight * term(physics)
     if self._fall_ends_episode and self._walker.has_fallen(physics):
       self._fallen = True
       self._reward = -self._fall_penalty
@@ -164,15 +168,23 @@ class Locomotion(composer.Task):
 
   def reward_terms(self, physics):
     """The unweighted terms of the reward for the step just taken."""
-    x, _, pitch = self._walker.root_qpos(physics)
-    return {
-        'forward_velocity': (x - self._x_before) / self.control_timestep,
-        'height_squared': (float(self._walker.torso_height(physics))
-                           - self.ground_height(physics)) ** 2,
-        'vertical_velocity': float(self._walker.root_qvel(physics)[1]),
-        'abs_pitch': abs(float(pitch)),
-        'control': float(np.dot(self._action, self._action)),
-    }
+    return {name: getattr(self, f'_{name}')(physics) for name in REWARD_TERMS}
+
+  def _forward_velocity(self, physics):
+    return (self.torso_x(physics) - self._x_before) / self.control_timestep
+
+  def _height_squared(self, physics):
+    return (float(self._walker.torso_height(physics)) - self.ground_height(physics)) ** 2
+
+  def _vertical_velocity(self, physics):
+    return float(self._walker.root_qvel(physics)[1])
+
+  def _abs_pitch(self, physics):
+    return abs(float(self._walker.root_qpos(physics)[2]))
+
+  def _control(self, physics):
+    del physics
+    return float(np.dot(self._action, self._action))
 
   def ground_height(self, physics):
     """Height of the ground under the torso: the height term of the reward

@@ -61,12 +61,16 @@ class ObstacleCourse(Locomotion):
     ahead or behind (0 over one; inf without features)."""
     layout = self._arena.features
     i = layout.ending_before(x, inclusive=True)  # the block ahead or below
-    behind = x - layout.back[i - 1] if i > 0 else np.inf
+    if i > 0:
+      front, _, length = layout.entry(i - 1)
+      behind = x - (front + length)
+    else:
+      behind = np.inf
     if i == layout.num_blocks:
-      return np.array([self._max_obstacle_distance, 0.0]), float(behind)
-    ahead = max(layout.front[i] - x, 0.0)
-    return (np.array([min(ahead, self._max_obstacle_distance), layout.height[i]]),
-            float(min(ahead, behind)))
+      return np.array([self._max_obstacle_distance, 0.0]), behind
+    front, height, _ = layout.entry(i)
+    ahead = max(front - x, 0.0)
+    return np.array([min(ahead, self._max_obstacle_distance), height]), min(ahead, behind)
 
   def initialize_episode(self, physics, random_state):
     super().initialize_episode(physics, random_state)

@@ -73,8 +73,8 @@ class TerrainCourse(ObstacleCourse):
     first = features.starting_at_or_before(x)
     for i in range(first, first + self._features_ahead):
       if i < features.num_blocks:
-        values += [min(float(features.front[i]) - x, self._max_obstacle_distance),
-                   float(features.height[i]) - ground, float(features.length[i])]
+        front, height, length = features.entry(i)
+        values += [min(front - x, self._max_obstacle_distance), height - ground, length]
         values += self._kind
       else:
         values += self._no_feature

@@ -112,10 +112,12 @@ class Cheetah(composer.Entity):
     # Plain indices into mjData: `physics.bind` on every step costs more
     # than the physics of a control step here.
     self._torso_id = int(physics.bind(self.root_body).element_id)
-    self._root_qpos = np.array(physics.bind(self.root_joints).qposadr)
-    self._root_qvel = np.array(physics.bind(self.root_joints).dofadr)
-    self._leg_qpos = np.array(physics.bind(self.leg_joints).qposadr)
-    self._leg_qvel = np.array(physics.bind(self.leg_joints).dofadr)
+    self._root_qpos = _index(physics.bind(self.root_joints).qposadr)
+    self._root_qvel = _index(physics.bind(self.root_joints).dofadr)
+    self._leg_qpos = _index(physics.bind(self.leg_joints).qposadr)
+    self._leg_qvel = _index(physics.bind(self.leg_joints).dofadr)
+
+  # The accessors below give views into mjData (the state as it is now).
 
   def root_qpos(self, physics):
     """(x, z, pitch) of the planar root joints."""
@@ -153,16 +155,27 @@ class Cheetah(composer.Entity):
     physics.data.xfrc_applied[self._torso_id, [0, 2]] = force
 
 
+def _index(addresses):
+  """A slice for consecutive addresses (a view, several times cheaper to
+  take than fancy indexing's copy), else the addresses."""
+  addresses = np.asarray(addresses)
+  if addresses.size and np.array_equal(addresses, np.arange(addresses[0], addresses[0] + addresses.size)):
+    return slice(int(addresses[0]), int(addresses[0]) + addresses.size)
+  return addresses
+
+
 class CheetahObservables(composer.Observables):
-  """Proprioception: 17 numbers, the same content as Gym's HalfCheetah."""
+  """Proprioception: 17 numbers, the same content as Gym's HalfCheetah.
+  Each reads a copy: the walker's accessors give views into mjData, and a
+  buffered observable keeps what it is given."""
 
   @composer.observable
   def joints_pos(self):
-    return observable.Generic(self._entity.leg_qpos)
+    return observable.Generic(lambda physics: self._entity.leg_qpos(physics).copy())
 
   @composer.observable
   def joints_vel(self):
-    return observable.Generic(self._entity.leg_qvel)
+    return observable.Generic(lambda physics: self._entity.leg_qvel(physics).copy())
 
   @composer.observable
   def torso_height(self):
@@ -172,12 +185,12 @@ class CheetahObservables(composer.Observables):
   @composer.observable
   def torso_pitch(self):
     return observable.Generic(
-        lambda physics: self._entity.root_qpos(physics)[2:3])
+        lambda physics: self._entity.root_qpos(physics)[2:3].copy())
 
   @composer.observable
   def torso_velocity(self):
     """Forward, vertical and pitch velocity of the torso."""
-    return observable.Generic(self._entity.root_qvel)
+    return observable.Generic(lambda physics: self._entity.root_qvel(physics).copy())
 
   @property
   def proprioception(self):
