@@ -174,16 +174,19 @@ def is_finished(run_dir, sweep):
   return all(os.path.exists(os.path.join(run_dir, n)) for n in needed)
 
 
-def run_one(sweep, name, assignment, sweep_dir):
-  """Trains (or resumes) one run, then its extra evaluations."""
+def run_one(sweep, name, assignment, sweep_dir, sweep_path=None):
+  """Trains (or resumes) one run, then its extra evaluations. `sweep_path`
+  (the sweep file) goes into the run's command.txt, as the command that
+  reruns this run alone."""
   run_dir = os.path.join(sweep_dir, name)
+  command = (f"python launch/sweep.py --sweep={sweep_path} --dir={sweep_dir} --only='^{name}$'"
+             if sweep_path else f'python launch/sweep.py ({name})')
   config = build_config(sweep, assignment)
   run_folder.write_json(os.path.join(run_dir, RUN_SPEC), {
       'name': name, 'assignment': assignment, 'arm': assignment.get('arm'),
       'agent': config.agent.name,
       'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed})
-  loop.run_experiment(config, run_dir, resume=True,
-                      command=f'python launch/sweep.py ({name})')
+  loop.run_experiment(config, run_dir, resume=True, command=command)
   for layout in sweep.evaluate_on:
     out = os.path.join(run_dir, f'eval_{layout}.json')
     if os.path.exists(out):
@@ -218,7 +221,7 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
     # 'local': always a fresh local instance, never someone else's cluster.
     ray.init(address='local', num_cpus=num_cpus or os.cpu_count(), include_dashboard=False)
   remote = ray.remote(num_cpus=sweep.cpus, num_gpus=sweep.gpus, max_retries=0)(_ray_task)
-  pending = {remote.remote(sweep.to_dict(), n, a, os.path.abspath(sweep_dir)): n
+  pending = {remote.remote(sweep.to_dict(), n, a, os.path.abspath(sweep_dir), sweep_path): n
              for n, a in todo}
   errors = {}
   while pending:
@@ -234,12 +237,12 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
   return errors
 
 
-def _ray_task(sweep_dict, name, assignment, sweep_dir):
+def _ray_task(sweep_dict, name, assignment, sweep_dir, sweep_path):
   import ml_collections  # pylint: disable=g-import-not-at-top
   sweep = ml_collections.ConfigDict(sweep_dict)
   try:
     loop.configure_torch_threads(build_config(sweep, assignment))
-    run_one(sweep, name, assignment, sweep_dir)
+    run_one(sweep, name, assignment, sweep_dir, sweep_path)
     return True, ''
   except Exception:  # pylint: disable=broad-except  (reported, the sweep goes on)
     return False, traceback.format_exc()

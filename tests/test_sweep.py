@@ -136,6 +136,9 @@ def test_tiny_sweep_completes_survives_a_kill_and_skips_finished_runs(tmp_path):
     assert (sweep_dir / name / 'result.json').stat().st_mtime == mtime
   for name in names:
     assert json.loads((sweep_dir / name / 'result.json').read_text())['steps'] == 300
+    # Each run names the command that reruns it alone.
+    assert f"--sweep={SMOKE} --dir={sweep_dir} --only='^{name}$'" in (
+        sweep_dir / name / 'command.txt').read_text()
 
   process = _sweep(SMOKE, sweep_dir)
   _, err = process.communicate(timeout=120)
