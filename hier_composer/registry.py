@@ -44,7 +44,7 @@ _COMMON = dict(
     start_states='',
     start_state_probability=0.0,
     reward_weights=dict(forward_velocity=1.0, height_squared=0.0,
-                        vertical_velocity=0.0, abs_pitch=0.0, control=0.1),
+                        vertical_velocity=0.0, abs_pitch=0.0, control=0.1, upright=0.0),
 )
 
 LAYOUTS = ('train', 'shifted', 'random')
@@ -61,10 +61,10 @@ TASK_DEFAULTS = {
     # Rearing up on the hind legs is kept below hopping by the pitch term.
     'jump_high': dict(_COMMON, reward_weights=dict(
         forward_velocity=0.25, height_squared=8.0, vertical_velocity=1.0,
-        abs_pitch=2.0, control=0.1)),
+        abs_pitch=2.0, control=0.1, upright=0.0)),
     'jump_far': dict(_COMMON, reward_weights=dict(
         forward_velocity=1.0, height_squared=5.0, vertical_velocity=0.5,
-        abs_pitch=1.5, control=0.1)),
+        abs_pitch=1.5, control=0.1, upright=0.0)),
     'obstacles': dict(
         _COMMON,
         layout='train',

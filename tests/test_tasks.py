@@ -83,10 +83,12 @@ def test_same_seed_same_actions_same_episode(task_name):
   assert not np.array_equal(other['walker/joints_pos'], runs[0][0]['walker/joints_pos'])
 
 
-@pytest.mark.parametrize('task_name', ['run', 'jump_high', 'jump_far'])
-def test_reward_matches_hand_computed_formula(task_name):
-  env = hier_composer.load(task_name, random_state=0)
-  w = hier_composer.TASK_DEFAULTS[task_name]['reward_weights']
+@pytest.mark.parametrize('task_name,weights', [
+    ('run', {}), ('jump_high', {}), ('jump_far', {}),
+    ('run', {'upright': 2.0, 'vertical_velocity': -0.5})])  # a get-up weighting
+def test_reward_matches_hand_computed_formula(task_name, weights):
+  env = hier_composer.load(task_name, random_state=0, reward_weights=weights)
+  w = dict(hier_composer.TASK_DEFAULTS[task_name]['reward_weights'], **weights)
   env.reset()
   physics = env.physics  # the first reset compiles the model anew
   rng = np.random.RandomState(1)
@@ -100,7 +102,8 @@ def test_reward_matches_hand_computed_formula(task_name):
                 + w['height_squared'] * z ** 2
                 + w['vertical_velocity'] * physics.data.qvel[1]
                 - w['abs_pitch'] * abs(physics.data.qpos[2])
-                - w['control'] * np.sum(u ** 2))
+                - w['control'] * np.sum(u ** 2)
+                + w['upright'] * physics.named.data.xmat['walker/torso', 'zz'])
     assert ts.reward == pytest.approx(expected, rel=1e-9, abs=1e-9)
 
 

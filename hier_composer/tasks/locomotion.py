@@ -4,12 +4,15 @@ weights are data; the base of every task of the project.
 Every task of the project scores a control step with the report's shaped
 reward
 
-    r = c1 * v_x + c2 * z**2 + c3 * v_z - c4 * |theta| - c5 * |u|**2
+    r = c1 * v_x + c2 * z**2 + c3 * v_z - c4 * |theta| - c5 * |u|**2 + c6 * up_z
 
 where v_x is the torso's forward speed averaged over the control step (the
 distance covered divided by the control timestep, as in Gym's HalfCheetah),
 z the torso height above the ground under it, v_z the torso's vertical velocity and theta its pitch,
-all read after the step, and u the action clipped to the actuators' range.
+all read after the step, u the action clipped to the actuators' range, and
+up_z the world z of the torso's up axis (1 upright, -1 on its back: unlike
+the pitch, it does not grow with each full turn; a get-up skill is paid
+by it). The report's weightings leave c6 at 0.
 `run` is the special case c1=1, c5=0.1: Gym's HalfCheetah reward. The
 forward speed is not capped.
 
@@ -39,17 +42,18 @@ import numpy as np
 
 
 REWARD_TERMS = ('forward_velocity', 'height_squared', 'vertical_velocity', 'abs_pitch',
-                'control')
+                'control', 'upright')
 
 
 @dataclasses.dataclass(frozen=True)
 class RewardWeights:
-  """c1..c5 of the shaped reward (see the module docstring)."""
+  """c1..c6 of the shaped reward (see the module docstring)."""
   forward_velocity: float = 1.0
   height_squared: float = 0.0
   vertical_velocity: float = 0.0
   abs_pitch: float = 0.0
   control: float = 0.1
+  upright: float = 0.0
 
   @classmethod
   def from_mapping(cls, mapping):
@@ -185,6 +189,9 @@ class Locomotion(composer.Task):
   def _control(self, physics):
     del physics
     return float(np.dot(self._action, self._action))
+
+  def _upright(self, physics):
+    return float(self._walker.up_z(physics))
 
   def ground_height(self, physics):
     """Height of the ground under the torso: the height term of the reward

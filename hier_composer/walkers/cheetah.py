@@ -140,6 +140,10 @@ class Cheetah(composer.Entity):
     """The torso body's center of mass in world coordinates."""
     return physics.data.xipos[self._torso_id]
 
+  def up_z(self, physics):
+    """World z of the torso's up axis: 1 upright, -1 on its back."""
+    return physics.data.xmat[self._torso_id, 8]
+
   def is_upside_down(self, physics):
     """Whether the torso's up axis points below the horizon."""
     return physics.data.xmat[self._torso_id, 8] < 0.0
