@@ -11,6 +11,11 @@ from dm_env import specs
 import numpy as np
 
 
+class ObservationKeyError(ValueError):
+  """Observation keys (e.g. config.agent.observation_keys) that the
+  environment does not offer: bad input, reported in one line."""
+
+
 class ObservationFlattener:
   """Concatenates the chosen observation entries into one float32 vector."""
 
@@ -18,7 +23,7 @@ class ObservationFlattener:
     keys = list(observation_spec) if keys is None else list(keys)
     missing = [k for k in keys if k not in observation_spec]
     if missing:
-      raise ValueError(f'observation keys {missing} not offered: the environment '
+      raise ObservationKeyError(f'observation keys {missing} not offered: the environment '
                        f'has {sorted(observation_spec)}')
     self.keys = keys
     self.shapes = {k: tuple(observation_spec[k].shape) for k in keys}

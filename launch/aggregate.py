@@ -30,13 +30,13 @@ import shutil
 import numpy as np
 
 from launch import run_folder
+from launch.configs.dqn_meta import REPORT_LIBRARY
 from launch.configs.dqn_meta import ROUGH_LIBRARY
 from launch import stats
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
                'episodes.csv')
-REPORT_LIBRARY_FOLDERS = {'checkpoints', os.path.join('checkpoints', 'report')}
-LIBRARIES = {'rough': ROUGH_LIBRARY}
+LIBRARIES = {'': REPORT_LIBRARY, 'rough': ROUGH_LIBRARY}  # '': named by the agent alone
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
 
@@ -51,17 +51,17 @@ def _run_config(run_dir):
 
 def _library_name(option_paths):
   """'' for the report's library (in checkpoints/report/, or checkpoints/
-  before it moved there); a library's folder name when the options are all
-  of that folder's default library ('rough'); else the options' file names
-  ('run_rough_ss,jump_far_rough,run_td3'), so that an ablation which swaps
-  one option gets a row of its own."""
+  before it moved there); a library's name for the whole of another named
+  library ('rough'); else the options' file names
+  ('run_rough_ss,jump_far_rough,run_td3'), so that an ablation which drops,
+  swaps or reorders options gets a row of its own."""
   if not option_paths:
     return ''
-  folders = {os.path.dirname(p) for p in option_paths}
-  if folders <= REPORT_LIBRARY_FOLDERS:
-    return ''
+  from launch import factory  # pylint: disable=g-import-not-at-top
+  paths = [factory.MOVED_CHECKPOINTS.get(os.path.normpath(p), os.path.normpath(p))
+           for p in option_paths]
   for name, library in LIBRARIES.items():
-    if list(option_paths) == list(library):
+    if paths == [os.path.normpath(p) for p in library]:
       return name
   return ','.join(os.path.splitext(os.path.basename(p))[0] for p in option_paths)
 
@@ -201,18 +201,38 @@ def env_steps_to_reach(run_dir, threshold):
 
 def pretraining_env_steps(run_dir):
   """Env steps that trained the run's options or the checkpoint it was
-  warm-started from, from their cards (<checkpoint>.json, found as the
-  checkpoints are): 0 without either, None when a card is missing."""
+  warm-started from: from their cards (<checkpoint>.json, found as the
+  checkpoints are), a warm start from a run's checkpoint from its own
+  count; 0 without either, None when an option's card is missing."""
   from launch import factory  # pylint: disable=g-import-not-at-top
   agent = _run_config(run_dir)['agent']
   total = 0
-  for path in list(agent.get('option_paths') or ()) + [p for p in [agent.get('warm_start')] if p]:
-    card = factory.resolve_path(os.path.splitext(path)[0] + '.json')
-    if not os.path.exists(card):
+  for path in agent.get('option_paths') or ():
+    steps = _card_env_steps(path)
+    if steps is None:
       return None
-    with open(card) as f:
-      total += json.load(f)['env_steps']
+    total += steps
+  if agent.get('warm_start'):
+    steps = _card_env_steps(agent['warm_start'])
+    if steps is None:  # a run's checkpoint: its own count
+      from agents import checkpoint  # pylint: disable=g-import-not-at-top
+      try:
+        steps = checkpoint.load(factory.resolve_path(agent['warm_start']))['progress']['step']
+      except checkpoint.CheckpointError:
+        return None
+    total += steps
   return total
+
+
+def _card_env_steps(path):
+  """The env steps on checkpoint `path`'s card (<checkpoint>.json), found as
+  the checkpoint is; None without a card."""
+  from launch import factory  # pylint: disable=g-import-not-at-top
+  card = factory.resolve_path(os.path.splitext(path)[0] + '.json')
+  if not os.path.exists(card):
+    return None
+  with open(card) as f:
+    return json.load(f)['env_steps']
 
 
 def _runs_by_method(groups):
@@ -312,7 +332,8 @@ def ablation_table(groups, reference, baseline=None):
                      f"methods: {sorted({m for m, _ in rows})}")
   if baseline is not None and (baseline, 'train') not in rows:
     raise ValueError(f'baseline {baseline!r}: no such method evaluated on train')
-  trained_on = reference[reference.rfind(' (trained on'):]
+  suffix = reference.rfind(' (trained on ')
+  trained_on = reference[suffix:] if suffix >= 0 else ''  # '': every method
   ref = rows[(reference, 'train')]
   lines = ['| method | runs | train | x baseline | shifted | flips per episode | upside down | '
            'blocks cleared | change in train return | P(> reference), train [95% CI] |',
@@ -407,9 +428,6 @@ def main():
       numbers[flag] = [float(t) for t in text.split(',')]
     except ValueError:
       parser.exit(2, f'error: --{flag}={text!r}: expected comma-separated numbers\n')
-  if args.archive:
-    for sweep_dir in args.dir:
-      archive(sweep_dir, args.archive)
   try:
     groups = collect(args.dir)
   except ValueError as e:
@@ -433,12 +451,16 @@ def main():
       ablation = ablation_table(groups, args.ablation_reference, args.baseline)
     except ValueError as e:
       parser.exit(2, f'error: {e}\n')
-    markdown += ('\nAblation (100 evaluation episodes per run; the change and the '
-                 'probability of improvement are against the reference row):\n\n' + ablation)
+    markdown += ('\nAblation (the evaluation episodes of each run pooled; the change and '
+                 'the probability of improvement are against the reference row):\n\n'
+                 + ablation)
   flips = flips_table(groups)
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '
                  'the base rates in brackets):\n\n' + flips)
+  if args.archive:  # only once every table could be made
+    for sweep_dir in args.dir:
+      archive(sweep_dir, args.archive)
   run_folder.write_text(f'{args.out}.md', markdown)
   curves(groups, f'{args.out}_curves.png')
   print(markdown)

@@ -1,7 +1,8 @@
 """What the command-line entry points share: reading --task/--agent before
 flags are parsed, unknown --config keys and bad input as one-line errors.
 
-Bad input (a `ConfigError`, a `CheckpointError`, a `RunFolderError`) exits
+Bad input (a `ConfigError`, a `CheckpointError`, a `RunFolderError`, an
+`ObservationKeyError`) exits
 non-zero with one line naming it; every other exception, a bug included,
 keeps its traceback.
 """
@@ -11,10 +12,11 @@ import os
 import sys
 
 from agents.checkpoint import CheckpointError
+from agents.observations import ObservationKeyError
 from hier_composer.validation import ConfigError
 from launch.run_folder import RunFolderError
 
-USER_ERRORS = (ConfigError, CheckpointError, RunFolderError)
+USER_ERRORS = (ConfigError, CheckpointError, RunFolderError, ObservationKeyError)
 
 
 def peek(name, default):

@@ -120,6 +120,8 @@ def warm_start(agent, config):
   if saved['shapes'] != reads['shapes'] or saved.get('keys', list(saved['shapes'])) != reads['keys']:
     raise checkpoint.CheckpointError(
         f'config.agent.warm_start={config.agent.warm_start}: the checkpoint read '
-        f"observations {list(saved['shapes'])}, this agent reads {reads['keys']}: set "
+        f"observations {saved['shapes']}, this agent reads {reads['shapes']}: set "
         "config.agent.observation_keys to the checkpoint's, in its order")
   agent.load_networks(payload['state'], f'config.agent.warm_start={config.agent.warm_start}')
+  if agent.param_noise is not None:  # explore around the loaded actor
+    agent.param_noise.perturb(agent.actor, agent.generator)

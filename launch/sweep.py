@@ -37,6 +37,7 @@ import importlib.util
 import itertools
 import os
 import re
+import shlex
 import sys
 import traceback
 
@@ -90,9 +91,15 @@ def load_sweep(path):
       raise ConfigError(f'sweep file {path}: agent_overrides names {agent!r}: expected '
                         f'one of {sorted(factory.AGENTS)}')
   for name, arm in sweep.arms.items():
+    if not hasattr(arm, 'keys') or not set(arm.keys()) <= {'agent', 'overrides'}:
+      raise ConfigError(f"sweep file {path}: arm {name!r}: expected {{'agent': name, "
+                        f"'overrides': {{...}}}}, got {arm!r}")
     if arm.get('agent') not in factory.AGENTS:
       raise ConfigError(f"sweep file {path}: arm {name!r} has agent {arm.get('agent')!r}: "
                         f'expected one of {sorted(factory.AGENTS)}')
+  if 'arm' in sweep.grid and 'agent' in sweep.grid:
+    raise ConfigError(f"sweep file {path}: the grid names both 'arm' and 'agent': an arm "
+                      'names its agent')
   for name in sweep.grid.get('arm', ()):
     if name not in sweep.arms:
       raise ConfigError(f'sweep file {path}: the grid names arm {name!r}: the sweep\'s '
@@ -174,13 +181,18 @@ def is_finished(run_dir, sweep):
   return all(os.path.exists(os.path.join(run_dir, n)) for n in needed)
 
 
-def run_one(sweep, name, assignment, sweep_dir, sweep_path=None):
-  """Trains (or resumes) one run, then its extra evaluations. `sweep_path`
-  (the sweep file) goes into the run's command.txt, as the command that
-  reruns this run alone."""
+def rerun_command(sweep_path, sweep_dir, name):
+  """The command that reruns (or resumes) one run of a sweep alone."""
+  return ' '.join(['python', 'launch/sweep.py', f'--sweep={shlex.quote(sweep_path)}',
+                   f'--dir={shlex.quote(sweep_dir)}',
+                   f"--only={shlex.quote('^' + re.escape(name) + '$')}"])
+
+
+def run_one(sweep, name, assignment, sweep_dir, command=None):
+  """Trains (or resumes) one run, then its extra evaluations; `command`
+  (default: the run's name) goes into its command.txt."""
   run_dir = os.path.join(sweep_dir, name)
-  command = (f"python launch/sweep.py --sweep={sweep_path} --dir={sweep_dir} --only='^{name}$'"
-             if sweep_path else f'python launch/sweep.py ({name})')
+  command = command or f'python launch/sweep.py ({name})'
   config = build_config(sweep, assignment)
   run_folder.write_json(os.path.join(run_dir, RUN_SPEC), {
       'name': name, 'assignment': assignment, 'arm': assignment.get('arm'),
@@ -221,7 +233,8 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
     # 'local': always a fresh local instance, never someone else's cluster.
     ray.init(address='local', num_cpus=num_cpus or os.cpu_count(), include_dashboard=False)
   remote = ray.remote(num_cpus=sweep.cpus, num_gpus=sweep.gpus, max_retries=0)(_ray_task)
-  pending = {remote.remote(sweep.to_dict(), n, a, os.path.abspath(sweep_dir), sweep_path): n
+  pending = {remote.remote(sweep.to_dict(), n, a, os.path.abspath(sweep_dir),
+                          rerun_command(sweep_path, sweep_dir, n)): n
              for n, a in todo}
   errors = {}
   while pending:
@@ -237,12 +250,12 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
   return errors
 
 
-def _ray_task(sweep_dict, name, assignment, sweep_dir, sweep_path):
+def _ray_task(sweep_dict, name, assignment, sweep_dir, command):
   import ml_collections  # pylint: disable=g-import-not-at-top
   sweep = ml_collections.ConfigDict(sweep_dict)
   try:
     loop.configure_torch_threads(build_config(sweep, assignment))
-    run_one(sweep, name, assignment, sweep_dir, sweep_path)
+    run_one(sweep, name, assignment, sweep_dir, command)
     return True, ''
   except Exception:  # pylint: disable=broad-except  (reported, the sweep goes on)
     return False, traceback.format_exc()

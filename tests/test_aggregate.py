@@ -92,7 +92,7 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
       'ddpg+transfer (trained on train)']
   markdown = aggregate.steps_table(aggregate.collect(tmp_path / 'sweep'), [100, 200])
   assert '| ddpg (trained on train) | 1 | 0 | 2,000 (1/1) | 2,000 (1/1) |' in markdown
-  assert '| dqn_meta (trained on train) | 2 | 3,500 | 2,500 (2/2) | not reached (0/2) |' in markdown
+  assert '| dqn_meta[a,b] (trained on train) | 2 | 3,500 | 2,500 (2/2) | not reached (0/2) |' in markdown
   (tmp_path / 'checkpoints' / 'b.json').unlink()
   assert aggregate.pretraining_env_steps(run) is None
 
@@ -121,19 +121,24 @@ def test_a_library_other_than_the_reports_names_its_method(tmp_path):
   swapped = ['checkpoints/rough/run_rough_ss.pt'] + list(ROUGH_LIBRARY[1:])
   _fake_run(tmp_path / 'new', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta)
   _fake_run(tmp_path / 'old', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
-            dict(meta, option_paths=['checkpoints/run.pt']))
+            dict(meta, option_paths=['checkpoints/run.pt', 'checkpoints/jump_high.pt',
+                                     'checkpoints/jump_far.pt']))  # before the move
   _fake_run(tmp_path / 'swapped', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
             dict(meta, option_paths=swapped))
+  _fake_run(tmp_path / 'subset', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
+            dict(meta, option_paths=['checkpoints/report/run.pt']))
   _fake_run(tmp_path / 'fall', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta,
             task={'fall_ends_episode': True})
   _fake_run(tmp_path / 'td3', 's0', 'ddpg', 'train', {'train': [1, 2]},
             {'name': 'ddpg', 'twin_critics': True})
-  groups = aggregate.collect([tmp_path / d for d in ('new', 'old', 'swapped', 'fall', 'td3')])
+  groups = aggregate.collect([tmp_path / d for d in ('new', 'old', 'swapped', 'subset', 'fall',
+                                                     'td3')])
   assert sorted(m for m, _ in groups) == [
       'ddpg+td3 (trained on train)',
       'dqn_meta (trained on train)',
       'dqn_meta[rough] (trained on train)',
       'dqn_meta[rough]+fall_ends (trained on train)',
+      'dqn_meta[run] (trained on train)',
       'dqn_meta[run_rough_ss,jump_far_rough,run_td3] (trained on train)']
 
 
@@ -160,15 +165,19 @@ def test_ablation_table_compares_each_method_with_the_reference(tmp_path):
   for name, agent, returns in (('r0', 'dqn_meta', [10, 30]), ('r1', 'dqn_meta', [20, 40]),
                                ('b0', 'ddpg', [40, 60])):
     _fake_run(tmp_path / 'sweep', name, agent, 'train', {'train': returns, 'shifted': returns})
+    path = tmp_path / 'sweep' / name / 'eval_train.json'
+    path.write_text(json.dumps(dict(json.loads(path.read_text()), flips_mean=len(name))))
   _fake_run(tmp_path / 'sweep', 'x0', 'ddpg', 'random', {'train': [0, 0]})  # other layout
   groups = aggregate.collect(tmp_path / 'sweep')
   markdown = aggregate.ablation_table(groups, 'dqn_meta (trained on train)',
                                       baseline='ddpg (trained on train)')
   rows = markdown.splitlines()[2:]
   assert rows == [
-      '| ddpg (trained on train) | 1 | 50.0 +- 10.0 | 1.00x | 50.0 +- 10.0 | nan | 0.50 | 1.0 '
+      '| ddpg (trained on train) | 1 | 50.0 +- 10.0 | 1.00x | 50.0 +- 10.0 | 2.00 | 0.50 | 1.0 '
       '| +25.0 | 1.00 [1.00, 1.00] |',
-      '| dqn_meta (trained on train) | 2 | 25.0 +- 11.2 | 0.50x | 25.0 +- 11.2 | nan | 0.50 '
+      '| dqn_meta (trained on train) | 2 | 25.0 +- 11.2 | 0.50x | 25.0 +- 11.2 | 2.00 | 0.50 '
       '| 1.0 | reference |  |']
   with pytest.raises(ValueError, match="ablation reference 'nope'"):
     aggregate.ablation_table(groups, 'nope')
+  with pytest.raises(ValueError, match="baseline 'nope'"):
+    aggregate.ablation_table(groups, 'dqn_meta (trained on train)', baseline='nope')

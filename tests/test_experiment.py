@@ -249,6 +249,18 @@ def test_warm_start_begins_from_the_checkpoints_networks_on_another_task(tmp_pat
     for key, tensor in source['state'][name].items():
       assert torch.equal(state[name][key], tensor), (name, key)
   assert state['updates'] == 0 and state['steps'] == 100
+  # A resume continues from the run's own checkpoint, not from the warm start.
+  payload = checkpoint.load(tmp_path / 'transfer' / run_folder.CHECKPOINT)
+  payload['state']['actor']['net.0.bias'] += 1.0
+  checkpoint.save(tmp_path / 'transfer' / run_folder.CHECKPOINT, payload)
+  config.total_steps = 200
+  loop.run_experiment(config, tmp_path / 'transfer', resume=True)
+  assert torch.equal(_state(tmp_path / 'transfer')['actor']['net.0.bias'],
+                     source['state']['actor']['net.0.bias'] + 1.0)
   config.agent.hidden_sizes = (16, 16)
   with pytest.raises(checkpoint.CheckpointError, match='its actor does not fit this agent'):
     loop.run_experiment(config, tmp_path / 'other_sizes')
+  config.agent.warm_start = 'runs/nowhere.pt'
+  with pytest.raises(ConfigError, match='config.agent.warm_start=runs/nowhere.pt: no such'):
+    loop.run_experiment(config, tmp_path / 'missing')
+  assert not (tmp_path / 'missing').exists()

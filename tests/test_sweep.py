@@ -2,6 +2,8 @@
 
 import json
 import os
+import re
+import shlex
 import signal
 import subprocess
 import sys
@@ -11,6 +13,8 @@ import pytest
 
 from launch import factory
 from launch import sweep
+from launch.sweeps import ADAPTATION_ARMS
+from launch.sweeps import COURSE_BASELINE
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SMOKE = os.path.join(ROOT, 'launch', 'sweeps', 'smoke.py')
@@ -85,9 +89,23 @@ def test_a_bad_override_is_named(tmp_path):
     sweep.build_config(spec, sweep.expand(spec)[0][1])
 
 
+def test_rerun_command_runs_that_run_alone():
+  command = sweep.rerun_command('launch/sweeps/x y.py', 'runs/x', 'lr=0.001-seed=0')
+  assert command == ("python launch/sweep.py --sweep='launch/sweeps/x y.py' --dir=runs/x "
+                     "--only='^lr=0\\.001\\-seed=0$'")
+  pattern = shlex.split(command)[-1][len('--only='):]
+  assert re.search(pattern, 'lr=0.001-seed=0') and not re.search(pattern, 'lr=0x001-seed=0')
+
+
 @pytest.mark.parametrize('terrain', ['hurdles', 'gaps', 'stairs', 'rough'])
-def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain):
+def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain, monkeypatch):
   spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', f'adapt_{terrain}.py'))
+  transfer = sweep.expand(spec)[ADAPTATION_ARMS.index('ddpg_transfer') * 5][1]
+  if not os.path.exists(factory.resolve_path(COURSE_BASELINE)):  # not exported yet
+    with pytest.raises(ValueError, match=f'config.agent.warm_start={COURSE_BASELINE}: no such'):
+      sweep.build_config(spec, transfer)
+    monkeypatch.setattr(factory, 'resolve_path', lambda path: os.path.join(
+        ROOT, 'checkpoints', 'rough', 'run_rough.pt') if path == COURSE_BASELINE else path)
   configs = {name: sweep.build_config(spec, a) for name, a in sweep.expand(spec)}
   assert len(configs) == 30 and all(c.task.name == terrain and c.task.layout == 'train'
                                      and c.total_steps == 200_000 for c in configs.values())
@@ -109,6 +127,12 @@ def test_a_grid_arm_the_sweep_lacks_is_named(tmp_path):
                   '  return ml_collections.ConfigDict(dict(agent="ddpg", task="run",\n'
                   '      grid={"arm": ["a", "b"]}, arms={"a": {"agent": "ddpg"}}))\n')
   with pytest.raises(ValueError, match="the grid names arm 'b': the sweep's arms are"):
+    sweep.load_sweep(str(path))
+  path.write_text(path.read_text().replace('"b"', '"a"], "agent": ["ddpg"'))
+  with pytest.raises(ValueError, match="the grid names both 'arm' and 'agent'"):
+    sweep.load_sweep(str(path))
+  path.write_text(path.read_text().replace('{"agent": "ddpg"}', '"ddpg"'))
+  with pytest.raises(ValueError, match="arm 'a': expected"):
     sweep.load_sweep(str(path))
 
 
@@ -137,7 +161,7 @@ def test_tiny_sweep_completes_survives_a_kill_and_skips_finished_runs(tmp_path):
   for name in names:
     assert json.loads((sweep_dir / name / 'result.json').read_text())['steps'] == 300
     # Each run names the command that reruns it alone.
-    assert f"--sweep={SMOKE} --dir={sweep_dir} --only='^{name}$'" in (
+    assert sweep.rerun_command(SMOKE, str(sweep_dir), name) in (
         sweep_dir / name / 'command.txt').read_text()
 
   process = _sweep(SMOKE, sweep_dir)

@@ -1,5 +1,7 @@
 """DDPG: OpenAI Baselines' variant (layer norm + adaptive parameter noise)."""
 
+import os
+
 import ml_collections
 from ml_collections import config_dict
 
@@ -35,8 +37,8 @@ def get_config():
       param_noise_adapt_every=50,
       observation_keys=config_dict.placeholder(tuple),  # None: every key
       # Transfer: a DDPG checkpoint (a run's or an export) whose actor,
-      # critic(s) and targets the agent starts from; it then reads the
-      # observations that checkpoint read (unless observation_keys says).
+      # critic(s) and targets the agent starts from; observation_keys must
+      # then name the observations that checkpoint read, in its order.
       warm_start='',
   ))
 
@@ -72,6 +74,10 @@ RULES = dict(
 def check(config, prefix='config.agent'):
   """What one key's rule cannot say."""
   configs.check_batch_fits(config, prefix)
+  if config.warm_start:
+    from launch import factory  # pylint: disable=g-import-not-at-top  (factory imports this)
+    if not os.path.isfile(factory.resolve_path(config.warm_start)):
+      raise v.ConfigError(f'{prefix}.warm_start={config.warm_start}: no such checkpoint')
 
 
 def experiment_overrides():
