@@ -8,15 +8,17 @@ resamples runs with replacement within each task (stratified by task).
 """
 
 import numpy as np
-from scipy import stats as scipy_stats
 
 
 def iqm(scores):
-  """Mean of the middle 50% of all run-task scores (25% trimmed each side)."""
-  values = np.asarray(scores, dtype=float).ravel()
+  """Mean of the middle 50% of all run-task scores (25% trimmed each side:
+  scipy.stats.trim_mean(values, 0.25), in numpy, since the bootstrap calls
+  it thousands of times)."""
+  values = np.sort(np.asarray(scores, dtype=float).ravel())
   if values.size == 0:
     raise ValueError('iqm of no scores')
-  return float(scipy_stats.trim_mean(values, 0.25))
+  cut = int(0.25 * values.size)
+  return float(np.mean(values[cut:values.size - cut]))
 
 
 def stratified_bootstrap_ci(scores, statistic=iqm, reps=2000, confidence=0.95, seed=0):
