@@ -18,6 +18,7 @@ from hier_composer.arenas.gaps import Gaps
 from hier_composer.arenas.hurdles import Hurdles
 from hier_composer.arenas.rough import RoughGround
 from hier_composer.arenas.stairs import Stairs
+from hier_composer.arenas import mixed
 from hier_composer.environment import Environment
 from hier_composer.tasks.locomotion import Locomotion
 from hier_composer.tasks.locomotion import RewardWeights
@@ -154,6 +155,22 @@ TASK_DEFAULTS.update({
         rise=0.2,
         tread=(0.5, 1.0),
         shift=1.0),
+    # The three box terrains in one course: segments of one block, one
+    # hurdle or one flight of stairs, in random order (arenas/mixed.py).
+    'mixed': dict(
+        _TERRAIN_COMMON,
+        num_segments=60,         # ~500 m
+        segment_kinds=mixed.KINDS,
+        first_feature=(3.0, 5.0),
+        spacing=(3.0, 8.0),
+        block_height=(0.2, 0.3),
+        block_length=(0.5, 1.5),
+        hurdle_height=(0.16, 0.46),
+        hurdle_length=(0.1, 0.1),
+        steps_per_flight=3,
+        rise=0.2,
+        tread=(0.5, 1.0),
+        shift=1.0),
 })
 
 ALL_TASKS = tuple(TASK_DEFAULTS)
@@ -218,6 +235,17 @@ TASK_RULES = {
                    first_flight=v.NONNEGATIVE_RANGE, spacing=v.NONNEGATIVE_RANGE,
                    steps_per_flight=v.POSITIVE_INT, rise=v.POSITIVE,
                    tread=v.range_up_to(MAX_BLOCK_LENGTH, positive=True)),
+    'mixed': dict(_TERRAIN_RULES, num_segments=v.NONNEGATIVE_INT,
+                  segment_kinds=v.Rule(f'a non-empty tuple of some of {mixed.KINDS}',
+                                       lambda kinds: isinstance(kinds, (tuple, list))
+                                       and len(kinds) > 0 and set(kinds) <= set(mixed.KINDS)),
+                  first_feature=v.NONNEGATIVE_RANGE, spacing=v.NONNEGATIVE_RANGE,
+                  block_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
+                  block_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+                  hurdle_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
+                  hurdle_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+                  steps_per_flight=v.POSITIVE_INT, rise=v.POSITIVE,
+                  tread=v.range_up_to(MAX_BLOCK_LENGTH, positive=True)),
 }
 
 
@@ -304,6 +332,22 @@ def _stairs_arena(settings):
       max_tread=_high(settings['tread']), **_layout_args(settings))
 
 
+def _mixed_arena(settings):
+  return mixed.MixedCourse(
+      num_segments=int(settings['num_segments']),
+      kinds=tuple(settings['segment_kinds']),
+      first_feature=_variation(settings['first_feature'], 'first_feature'),
+      spacing=_variation(settings['spacing'], 'spacing'),
+      block_height=_variation(settings['block_height'], 'block_height'),
+      block_length=_variation(settings['block_length'], 'block_length'),
+      hurdle_height=_variation(settings['hurdle_height'], 'hurdle_height'),
+      hurdle_length=_variation(settings['hurdle_length'], 'hurdle_length'),
+      steps_per_flight=int(settings['steps_per_flight']),
+      rise=float(settings['rise']),
+      tread=_variation(settings['tread'], 'tread'),
+      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH, **_layout_args(settings))
+
+
 # The tasks that run over a course of features, and how their arena is built.
 COURSE_ARENAS = {
     'obstacles': _block_arena(BlockCourse),
@@ -311,8 +355,9 @@ COURSE_ARENAS = {
     'hurdles': _block_arena(Hurdles),
     'gaps': _gaps_arena,
     'stairs': _stairs_arena,
+    'mixed': _mixed_arena,
 }
-TERRAIN_TASKS = ('hurdles', 'gaps', 'stairs')
+TERRAIN_TASKS = ('hurdles', 'gaps', 'stairs', 'mixed')
 
 
 def load(task_name, **kwargs):

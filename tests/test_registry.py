@@ -7,7 +7,7 @@ import hier_composer
 
 def test_every_task_loads_and_is_listed():
   assert set(hier_composer.ALL_TASKS) == {'run', 'jump_high', 'jump_far', 'obstacles', 'rough',
-                                          'hurdles', 'gaps', 'stairs'}
+                                          'hurdles', 'gaps', 'stairs', 'mixed'}
   for name in hier_composer.ALL_TASKS:
     hier_composer.load(name, random_state=0).reset()
 

@@ -33,6 +33,7 @@ TestRoughConformance = _conformance_case('rough')
 TestHurdlesConformance = _conformance_case('hurdles')
 TestGapsConformance = _conformance_case('gaps')
 TestStairsConformance = _conformance_case('stairs')
+TestMixedConformance = _conformance_case('mixed')
 
 
 @pytest.mark.parametrize('task_name', hier_composer.ALL_TASKS)

@@ -134,7 +134,8 @@ def test_metrics_use_the_terrain_names():
 def test_the_geom_window_holds_every_feature_near_the_cheetah(task_name):
   # The smallest window allowed, on the densest features each terrain allows.
   dense = {'hurdles': dict(spacing=(0.5, 0.5)), 'gaps': dict(platform_length=(0.5, 0.5)),
-           'stairs': dict(tread=(0.5, 0.5))}[task_name]
+           'stairs': dict(tread=(0.5, 0.5)),
+           'mixed': dict(spacing=(0.5, 0.5), tread=(0.5, 0.5))}[task_name]
   env = _reset(task_name, geom_window=MIN_GEOM_WINDOW, **dense)
   arena, physics = env.task.arena, env.physics
   layout = arena.layout
@@ -149,3 +150,32 @@ def test_the_geom_window_holds_every_feature_near_the_cheetah(task_name):
     near = (layout.back >= x - 1.5) & (layout.front <= x + 3.0)
     for centre in centres[near]:
       assert round(float(centre), 6) in placed, (task_name, x, centre)
+
+
+def test_the_mixed_course_mixes_blocks_hurdles_and_flights_and_observes_each_kind():
+  env = _reset('mixed')
+  arena = env.task.arena
+  f = arena.features
+  kinds = [arena.feature_kind(i) for i in range(f.num_blocks)]
+  assert set(kinds) == {'block', 'hurdle', 'step'}
+  for i, kind in enumerate(kinds):
+    if kind == 'hurdle':
+      assert f.length[i] == pytest.approx(0.1) and 0.16 <= f.height[i] <= 0.46
+    elif kind == 'block':
+      assert 0.5 <= f.length[i] <= 1.5 and 0.2 <= f.height[i] <= 0.3
+  # A flight: 3 steps up, 2 down, touching, 0.2 m apart in height.
+  first_step = kinds.index('step')
+  np.testing.assert_allclose(f.height[first_step:first_step + 5], [0.2, 0.4, 0.6, 0.4, 0.2])
+  np.testing.assert_allclose(f.front[first_step + 1:first_step + 5],
+                             f.back[first_step:first_step + 4])
+  # terrain_ahead names each feature's own kind.
+  per = 3 + len(terrain.KINDS)
+  for i in (kinds.index('block'), kinds.index('hurdle'), first_step):
+    _place(env, float(f.front[i]) - 0.5)
+    ahead = env.task.terrain_ahead(env.physics)
+    assert terrain.KINDS[int(np.argmax(ahead[4:1 + per]))] == kinds[i]
+  only_hurdles = _reset('mixed', segment_kinds=('hurdle',)).task.arena
+  assert {only_hurdles.feature_kind(i) for i in range(only_hurdles.features.num_blocks)} == {
+      'hurdle'}
+  with pytest.raises(ValueError, match=r"mixed.segment_kinds=\('gap',\): expected a non-empty"):
+    hier_composer.load('mixed', segment_kinds=('gap',))

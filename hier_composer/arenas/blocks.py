@@ -180,6 +180,12 @@ class BlockCourse(Floor):
     """What a task observes ahead and counts as cleared: the blocks."""
     return self._layout
 
+  def feature_kind(self, i):
+    """The kind (of `tasks.terrain.KINDS`) of this episode's feature i: one
+    kind for a whole course here; a mixed course has several."""
+    del i
+    return self.FEATURE_KIND
+
   def touches_pit_floor(self, physics):
     """Whether the walker touches the floor of a pit: never, without pits."""
     del physics

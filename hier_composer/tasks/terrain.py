@@ -1,4 +1,4 @@
-"""Terrain courses, the benchmark's tasks: hurdles, gaps and stairs.
+"""Terrain courses, the benchmark's tasks: hurdles, gaps, stairs and the mixed course.
 
 An `ObstacleCourse` over any course arena, with what a benchmark needs
 beside it:
@@ -46,7 +46,7 @@ class TerrainCourse(ObstacleCourse):
     self._sparse = reward == 'sparse'
     self._pit_ends_episode = bool(pit_ends_episode)
     self._pit_penalty = float(pit_penalty)
-    self._kind = [float(kind == arena.FEATURE_KIND) for kind in KINDS]
+    self._one_hot = {kind: [float(kind == k) for k in KINDS] for kind in KINDS}
     self._no_feature = [float(max_obstacle_distance)] + [0.0] * (_PER_FEATURE - 1)
     self._ahead = np.zeros(1 + self._features_ahead * _PER_FEATURE)
     self._cleared = 0
@@ -75,7 +75,7 @@ class TerrainCourse(ObstacleCourse):
       if i < features.num_blocks:
         front, height, length = features.entry(i)
         values += [min(front - x, self._max_obstacle_distance), height - ground, length]
-        values += self._kind
+        values += self._one_hot[self._arena.feature_kind(i)]
       else:
         values += self._no_feature
     return np.array(values)
