@@ -27,8 +27,8 @@ def test_evaluate_cli_writes_json_and_gif_on_another_task(tiny_ddpg_run, tmp_pat
   result = subprocess.run(
       [sys.executable, os.path.join(ROOT, 'launch', 'evaluate.py'),
        f'--checkpoint={tiny_ddpg_run / "checkpoint.pt"}', '--episodes=2',
-       '--task=obstacles', '--layout=shifted', f'--json={out}', f'--gif={gif}',
-       '--gif_every=10'],
+       '--task=obstacles', '--layout=shifted', '--config.task.time_limit=10.0',
+       f'--json={out}', f'--gif={gif}', '--gif_every=10'],
       capture_output=True, text=True, timeout=300)
   # A flat-ground policy on the course: it reads only the 17 numbers it was
   # trained on, not the obstacle entries the course adds.
