@@ -31,7 +31,6 @@ import torch
 from agents import checkpoint
 from agents.core import Transition
 from agents.observations import describe_environment
-from agents.options import OptionEnvironment
 from launch import factory
 from launch import rollouts
 from launch import run_folder

@@ -8,7 +8,6 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 import pytest
 
 from launch import loop
-from launch import run_folder
 from launch.configs import experiment as experiment_config
 
 

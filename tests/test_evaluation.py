@@ -13,7 +13,6 @@ from PIL import Image
 from agents import checkpoint
 from launch import rollouts
 from launch import loop
-from launch import run_folder
 from launch import cli
 from launch import export
 from launch.configs.experiment import ConfigError

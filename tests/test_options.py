@@ -15,7 +15,6 @@ from agents.options import Option
 from agents.options import OptionEnvironment
 from launch import rollouts
 from launch import loop
-from launch import run_folder
 from agents.dqn import DQN
 from launch.configs import dqn as dqn_config
 from tests.conftest import tiny_config

@@ -4,8 +4,6 @@ config, leftover temporary files, the record of commands."""
 import csv
 import json
 import os
-import subprocess
-import sys
 import time
 
 import pytest
