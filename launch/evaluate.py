@@ -4,6 +4,9 @@ r"""Headless evaluation of a checkpoint: deterministic policy, N episodes.
         --episodes=100 --layout=shifted --json=results/eval.json --gif=roll.gif
     python launch/evaluate.py --checkpoint=checkpoints/report/run.pt --task=obstacles \
         --config.task.spacing='(5.0, 8.0)' --config.task.block_height='(0.3, 0.4)'
+    python launch/evaluate.py --checkpoint=checkpoints/rough/run_rough.pt --from_start_states \
+        --config.task.start_states=checkpoints/rough/upside_down_states.npz \
+        --config.task.start_state_probability=1.0      # from the back
 
 Prints mean/std return and the episode metrics (distance, blocks cleared,
 stuck, upside down, flips and where they began; option usage under the
@@ -60,6 +63,10 @@ flags.DEFINE_string('layout', None, 'Obstacle layout: train, shifted or random '
                     '(short for --config.task.layout).')
 flags.DEFINE_string('json', None, 'Write the results here as JSON.')
 flags.DEFINE_string('gif', None, 'Write a GIF of the first episode here (.gif).')
+flags.DEFINE_bool('from_start_states', False, 'Begin the episodes as the task\'s '
+                  'start-state settings say (--config.task.start_states, '
+                  '--config.task.start_state_probability), not standing: the '
+                  'evaluation of a skill meant to start elsewhere, e.g. getting up.')
 flags.DEFINE_integer('gif_every', 2, 'Render every n-th control step into the GIF.')
 flags.DEFINE_float('gif_seconds', None, 'Only the first this many seconds of the episode '
                    'go into the GIF (default: all of it).')
@@ -77,7 +84,8 @@ def main(argv):
     cli.check_evaluation_outputs(f.episodes, f.json, f.gif, f.gif_every)
     summary = rollouts.evaluate_checkpoint(f.checkpoint, f.episodes, f.seed, f.task,
                                            overrides, gif=f.gif, gif_every=f.gif_every,
-                                           gif_seconds=f.gif_seconds)
+                                           gif_seconds=f.gif_seconds,
+                                           from_start_states=f.from_start_states)
   for key, value in summary.items():
     if key != 'returns':
       print(f'{key:>22s}: {value}')

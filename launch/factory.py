@@ -72,17 +72,19 @@ def make_options(agent_config, env):
           for path in agent_config.option_paths]
 
 
-def make_environment(config, seed, explore=False):
+def make_environment(config, seed, explore=False, from_start_states=False):
   """The task's environment, on its own; for an agent that uses options,
   wrapped in the option layer over options loaded from their checkpoints.
   `explore`: the training environment (options that follow a learner
   explore). Start-state diversity is a training curriculum: every other
   environment (evaluation during training, launch/evaluate.py, cards,
-  sweeps) starts from the standing pose."""
+  sweeps) starts from the standing pose, unless `from_start_states` (the
+  evaluation of a skill meant to start elsewhere, e.g. getting up from
+  the back)."""
   settings = tasks.load_kwargs(config.task)
   if settings.get('start_states'):
     settings['start_states'] = resolve_path(settings['start_states'])
-  if not explore:
+  if not (explore or from_start_states):
     settings['start_state_probability'] = 0.0
   env = hier_composer.load(config.task.name, random_state=seed, **settings)
   if AGENTS[config.agent.name].uses_options:

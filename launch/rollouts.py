@@ -87,10 +87,20 @@ def load_config(path, task_name=None, task_overrides=None):
   return payload, config
 
 
-def load_agent(path, task_name=None, task_overrides=None, seed=0):
-  """Rebuilds the agent saved at `path` and its (possibly changed) environment."""
+def load_agent(path, task_name=None, task_overrides=None, seed=0, from_start_states=False):
+  """Rebuilds the agent saved at `path` and its (possibly changed)
+  environment; `from_start_states`: its episodes begin as the task's
+  start-state settings say, not standing (factory.make_environment)."""
   payload, config = load_config(path, task_name, task_overrides)
-  env = factory.make_environment(config, seed)
+  if from_start_states and not (config.task.get('start_states')
+                                and config.task.get('start_state_probability')):
+    raise experiment_config.ConfigError(
+        f'from_start_states: task {config.task.name!r} has start_states='
+        f'{config.task.get("start_states")!r}, start_state_probability='
+        f'{config.task.get("start_state_probability")!r}: expected a file of start '
+        'states and a probability > 0 (--config.task.start_states, '
+        '--config.task.start_state_probability)')
+  env = factory.make_environment(config, seed, from_start_states=from_start_states)
   checkpoint.check_env(path, payload['env'],
                        describe_environment(env, factory.observation_keys(config)))
   agent = factory.make_agent(config, env, seed)
@@ -151,17 +161,20 @@ class FrameRecorder(StepRecorder):
 
 
 def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,
-                        gif=None, gif_every=2, gif_seconds=None):
+                        gif=None, gif_every=2, gif_seconds=None, from_start_states=False):
   """Evaluates checkpoint `path` for `episodes` episodes; with `gif`, writes
   the first episode as an animation. Returns the summary with the returns."""
-  agent, env, config = load_agent(path, task_name, task_overrides, seed)
+  agent, env, config = load_agent(path, task_name, task_overrides, seed, from_start_states)
   recorder = FrameRecorder(env, gif_every, gif_seconds) if gif else None
   result = evaluate(env, agent, episodes, on_step=recorder.on_step if gif else None)
   if gif:
     render.save_animation(recorder.frames, gif, fps=recorder.fps())
-  return dict(summarize(result), checkpoint=os.fspath(path),
-              task=config.task.name, layout=config.task.get('layout'),
-              seed=seed, returns=result['returns'])
+  summary = dict(summarize(result), checkpoint=os.fspath(path),
+                 task=config.task.name, layout=config.task.get('layout'), seed=seed)
+  if from_start_states:
+    summary.update(start_states=config.task.start_states,
+                   start_state_probability=config.task.start_state_probability)
+  return dict(summary, returns=result['returns'])
 
 
 KEEP = ('all', 'upside_down')  # which harvested states to keep

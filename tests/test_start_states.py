@@ -123,7 +123,31 @@ def test_only_the_training_environment_starts_from_the_states(tmp_path):
   config = experiment_config.get_config('rough', 'ddpg')
   config.task.start_states = _write(tmp_path / 'states.npz', [_upside_down_state()])
   config.task.start_state_probability = 1.0
-  for explore, flipped in ((True, True), (False, False)):
-    env = factory.make_environment(config, 0, explore=explore)
+  for explore, from_start_states, flipped in ((True, False, True), (False, False, False),
+                                              (False, True, True)):
+    env = factory.make_environment(config, 0, explore=explore,
+                                   from_start_states=from_start_states)
     env.reset()
     assert bool(env.task.walker.is_upside_down(env.physics)) == flipped
+
+
+def test_an_evaluation_can_start_from_the_states(tiny_ddpg_run, tmp_path):
+  """How a get-up skill is evaluated: every episode begins on its back."""
+  path = _write(tmp_path / 'states.npz', [_upside_down_state()])
+  overrides = {'start_states': path, 'start_state_probability': 1.0, 'time_limit': 0.5}
+  standing = rollouts.evaluate_checkpoint(tiny_ddpg_run / 'checkpoint.pt', 2, 0, 'rough',
+                                          overrides)
+  on_its_back = rollouts.evaluate_checkpoint(tiny_ddpg_run / 'checkpoint.pt', 2, 0, 'rough',
+                                             overrides, from_start_states=True)
+  assert standing['upright_fraction_mean'] == 1.0 and 'start_states' not in standing
+  assert on_its_back['upright_fraction_mean'] < 0.5
+  assert on_its_back['start_states'] == path
+
+
+def test_an_evaluation_from_start_states_needs_them(tiny_ddpg_run):
+  from launch.configs import experiment as experiment_config  # pylint: disable=g-import-not-at-top
+  with pytest.raises(experiment_config.ConfigError,
+                     match="from_start_states: task 'rough' has start_states='', "
+                     "start_state_probability=0.0: expected"):
+    rollouts.evaluate_checkpoint(tiny_ddpg_run / 'checkpoint.pt', 1, 0, 'rough',
+                                 from_start_states=True)
