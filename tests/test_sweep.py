@@ -13,6 +13,7 @@ import pytest
 
 from launch import factory
 from launch import sweep
+from launch.configs import experiment as experiment_config
 from launch.sweeps import ADAPTATION_ARMS
 from launch.sweeps import COURSE_BASELINE
 
@@ -25,6 +26,19 @@ def _sweep(sweep_file, sweep_dir):
       [sys.executable, os.path.join(ROOT, 'launch', 'sweep.py'), f'--sweep={sweep_file}',
        f'--dir={sweep_dir}', '--num_cpus=2'],
       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+
+SHIPPED_SWEEPS = sorted(f for f in os.listdir(os.path.join(ROOT, 'launch', 'sweeps'))
+                        if f.endswith('.py') and f != '__init__.py')
+
+
+@pytest.mark.parametrize('name', SHIPPED_SWEEPS)
+def test_every_shipped_sweep_expands_into_valid_configs(name):
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', name))
+  runs = sweep.expand(spec)
+  assert runs and len({run_name for run_name, _ in runs}) == len(runs)
+  for _, assignment in runs:
+    experiment_config.validate(sweep.build_config(spec, assignment))
 
 
 def test_grid_expansion_and_configs():
