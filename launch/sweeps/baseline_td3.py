@@ -1,7 +1,7 @@
 """The from-scratch baseline with TD3's three switches on the DDPG agent
 (clipped double-Q, target smoothing 0.2, policy delay 2): 5 seeds on the
 fixed training course and on random courses, 300k env steps each (Table 1's
-budget), evaluated like the library sweeps (launch/sweeps/rough_library.py).
+budget and evaluation cadence), evaluated like the library sweeps (launch/sweeps/rough_library.py).
 If it beats Table 1's DDPG baseline, it is the baseline the hierarchy is
 compared with. fp32 matmuls, as the Table 1 runs."""
 
@@ -16,7 +16,7 @@ def get_sweep():
       task='obstacles',
       grid={'task': {'layout': ['train', 'random']}, 'seed': [0, 1, 2, 3, 4]},
       overrides={
-          'total_steps': 300_000, 'eval_every': 20_000, 'checkpoint_every': 20_000,
+          'total_steps': 300_000, 'eval_every': 10_000, 'checkpoint_every': 10_000,
           'matmul_precision': 'highest',
           'agent': {'twin_critics': True, 'target_noise': 0.2, 'policy_delay': 2},
       },
