@@ -39,8 +39,10 @@ class DDPG:
                        f'{list(EXPLORATION)}')
     self.config = config
     self.flatten = ObservationFlattener(observation_spec, observation_keys)
-    self.action_low = np.asarray(action_spec.minimum, np.float32)
-    self.action_high = np.asarray(action_spec.maximum, np.float32)
+    # Bounds of the action's shape (a spec may give them as scalars).
+    self.action_low, self.action_high = (
+        np.broadcast_to(np.asarray(bound, np.float32), action_spec.shape).copy()
+        for bound in (action_spec.minimum, action_spec.maximum))
     action_size = int(np.prod(action_spec.shape))
     obs_size = self.flatten.size
     self.rng = np.random.RandomState(seed)
@@ -85,12 +87,14 @@ class DDPG:
       self.param_noise.perturb(self.actor, self.generator)
     self.steps = 0
     self.updates = 0
+    self.episode_steps = 0  # env steps of the training episode in progress
 
   # Acting -----------------------------------------------------------------
 
   @torch.inference_mode()
   def select_action(self, observation, explore):
-    if explore and self.steps < self.config.random_steps:
+    if explore and (self.steps < self.config.random_steps
+                    or self.episode_steps < self.config.random_steps_after_reset):
       return self.rng.uniform(self.action_low, self.action_high).astype(np.float32)
     obs = torch.from_numpy(self.flatten(observation))
     actor = self.param_noise.perturbed_actor if (explore and self.param_noise) else self.actor
@@ -105,6 +109,7 @@ class DDPG:
                     transition.reward, transition.discount,
                     self.flatten(transition.next_observation))
     self.steps += 1
+    self.episode_steps = 0 if transition.last else self.episode_steps + 1
     if transition.last:
       if self.action_noise is not None:
         self.action_noise.reset()
@@ -197,7 +202,7 @@ class DDPG:
            if self.critic2 is not None else {}),
         'actor_opt': self.actor_opt.state_dict(),
         'critic_opt': self.critic_opt.state_dict(),
-        'steps': self.steps, 'updates': self.updates,
+        'steps': self.steps, 'updates': self.updates, 'episode_steps': self.episode_steps,
         'rng': checkpoint.numpy_rng_state(self.rng),
         'generator': self.generator.get_state(),
         'action_noise': self.action_noise.state_dict() if self.action_noise else {},
@@ -211,6 +216,7 @@ class DDPG:
     for name in self.network_names() + ('actor_opt', 'critic_opt'):
       getattr(self, name).load_state_dict(state[name])
     self.steps, self.updates = state['steps'], state['updates']
+    self.episode_steps = state.get('episode_steps', 0)  # 0: saved before it was kept
     checkpoint.set_numpy_rng_state(self.rng, state['rng'])
     self.generator.set_state(state['generator'])
     if self.action_noise:

@@ -33,7 +33,8 @@ def option_learner(option, finetune, observation_spec, action_spec, seed):
   config.update(ml_collections.ConfigDict(json.loads(payload['config'])).agent)
   config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
                 batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
-                random_steps=0, learning_starts=finetune.learning_starts)
+                random_steps=0, random_steps_after_reset=0,
+                learning_starts=finetune.learning_starts)
   learner = DDPG(observation_spec, action_spec, config, seed,
                  observation_keys=option.observation_keys)
   learner.load_networks(payload['state'], f'option {option.name!r}')

@@ -97,3 +97,32 @@ def test_non_finite_loss_stops_with_a_clear_error():
   agent.steps = 8
   with pytest.raises(FloatingPointError, match='non-finite DDPG loss'):
     agent.update()
+
+
+def test_random_steps_after_reset_begin_every_training_episode():
+  from agents.core import Transition  # pylint: disable=g-import-not-at-top
+  from tests.toy_envs import PointTarget  # pylint: disable=g-import-not-at-top
+  env = PointTarget(seed=0, episode_length=5)
+  # No other exploration: the policy's own actions are its greedy ones.
+  settings = dict(random_steps=0, random_steps_after_reset=3, exploration='gaussian',
+                  action_noise_stddev=0.0)
+  agent = _agent(env, **settings)
+  random_at = []
+  for _ in range(2):
+    timestep = env.reset()
+    while not timestep.last():
+      action = agent.select_action(timestep.observation, explore=True)
+      random_at.append(not np.array_equal(
+          action, agent.select_action(timestep.observation, explore=False)))
+      next_timestep = env.step(action)
+      agent.observe(Transition(timestep.observation, action, next_timestep.reward,
+                               next_timestep.discount, next_timestep.observation,
+                               next_timestep.last()))
+      timestep = next_timestep
+    assert agent.episode_steps == 0
+  assert random_at == [True, True, True, False, False] * 2
+  # The count is part of the agent's state, so a resumed run goes on alike.
+  agent.episode_steps = 2
+  fresh = _agent(env, **settings)
+  fresh.load_state_dict(agent.state_dict())
+  assert fresh.episode_steps == 2

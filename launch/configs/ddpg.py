@@ -22,6 +22,10 @@ def get_config():
       batch_size=256,
       replay_capacity=1_000_000,
       random_steps=5_000,        # uniform random actions before the policy acts
+      # Uniform random actions for the first this many env steps of every
+      # training episode (Lee et al. 2019 use 5): the policy learns to go on
+      # from the perturbed states they leave, not only from the standing start.
+      random_steps_after_reset=0,
       learning_starts=5_000,
       updates_per_step=1,
       # TD3's switches (Fujimoto et al. 2018); off: the report's DDPG.
@@ -54,6 +58,7 @@ RULES = dict(
     batch_size=v.POSITIVE_INT,
     replay_capacity=v.POSITIVE_INT,
     random_steps=v.NONNEGATIVE_INT,
+    random_steps_after_reset=v.NONNEGATIVE_INT,
     learning_starts=v.NONNEGATIVE_INT,
     updates_per_step=v.POSITIVE_INT,
     twin_critics=v.BOOLEAN,
