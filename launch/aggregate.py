@@ -290,6 +290,15 @@ def final_return(run_dir):
   return float(returns[-1])
 
 
+def _no_return_at(run_dirs, step):
+  """Why no run of a method has a return at `step` env steps."""
+  from launch import plot  # pylint: disable=g-import-not-at-top
+  firsts = [steps[0] for steps in (plot.read_curve(d)[0] for d in run_dirs) if steps.size]
+  if firsts and step < min(firsts):
+    return f'first evaluation at {min(firsts):,.0f}'
+  return 'not trained that long'
+
+
 def adaptation_table(groups, at_steps, fractions):
   """Adaptation speed, the terrain benchmark's table: per method, the mean
   evaluation return at each of `at_steps` env steps, and the env steps its
@@ -313,7 +322,7 @@ def adaptation_table(groups, at_steps, fractions):
     for step in at_steps:
       values = [v for v in (return_at(d, step) for d in run_dirs) if v is not None]
       cells.append(f'{np.mean(values):.1f} ({len(values)}/{len(run_dirs)})' if values
-                   else 'not trained that long')
+                   else _no_return_at(run_dirs, step))
     cells += [_steps_to_reach_cell(run_dirs, f * best) for f in fractions]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')

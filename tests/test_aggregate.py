@@ -151,13 +151,13 @@ def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_p
   _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, 200), (200_000, 1000)])
   assert aggregate.return_at(tmp_path / 'd0', 150_000) == 600.0
   assert aggregate.return_at(tmp_path / 'm0', 200_000) is None
-  markdown = aggregate.adaptation_table(aggregate.collect(tmp_path), [50_000, 200_000],
+  markdown = aggregate.adaptation_table(aggregate.collect(tmp_path), [20_000, 50_000, 200_000],
                                         [0.5, 0.9])
   # Best final return: ddpg's 1000 (the meta-controller's runs end at 900).
   assert markdown.startswith('Best final return: 1000.0 (ddpg (trained on train)).')
-  assert ('| ddpg (trained on train) | 1 | 0 | 100.0 (1/1) | 1000.0 (1/1) | '
-          '200,000 (1/1) | 200,000 (1/1) |') in markdown
-  assert ('| dqn_meta (trained on train) | 2 | 0 | 500.0 (2/2) | '
+  assert ('| ddpg (trained on train) | 1 | 0 | first evaluation at 50,000 | 100.0 (1/1) | '
+          '1000.0 (1/1) | 200,000 (1/1) | 200,000 (1/1) |') in markdown
+  assert ('| dqn_meta (trained on train) | 2 | 0 | first evaluation at 50,000 | 500.0 (2/2) | '
           'not trained that long | 75,000 (2/2) | 100,000 (1/2) |') in markdown
 
 
