@@ -285,6 +285,8 @@ def _run_locked(config, workdir, resume, command):
             'written, continue with --resume', stop['signal'])
 
   result = run_evaluation()
+  while progress['next_eval'] <= progress['step']:  # a run trained on later goes on
+    progress['next_eval'] += config.eval_every      # at the uninterrupted run's schedule
   progress['wall_time'] = time.time() - start_time
   save_checkpoint()
   summary = dict(rollouts.summarize(result), steps=progress['step'],

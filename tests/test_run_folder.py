@@ -125,6 +125,18 @@ def test_a_finished_run_says_so_or_trains_on_with_a_larger_total(tmp_path):
     loop.run_experiment(_config(300), workdir, resume=True)
 
 
+def test_a_run_trained_on_evaluates_at_the_uninterrupted_runs_steps(tmp_path):
+  def config(total_steps):
+    c = _config(total_steps)
+    c.eval_every = 200  # two 100-step episodes
+    return c
+  loop.run_experiment(config(200), tmp_path / 'on')
+  loop.run_experiment(config(400), tmp_path / 'on', resume=True)
+  loop.run_experiment(config(400), tmp_path / 'straight')
+  for run in ('on', 'straight'):
+    assert _steps(tmp_path / run / run_folder.EVAL_CSV) == [200, 400], run
+
+
 def test_leftover_temporary_files_are_removed_and_commands_recorded(tmp_path):
   workdir = tmp_path / 'run'
   loop.run_experiment(tiny_config(steps=100), workdir, command='python launch/train.py a')
