@@ -11,8 +11,8 @@ its runs took to reach each of --thresholds, with the options' pre-training
 steps beside them; with --adaptation, the terrain benchmark's table (return
 at --at_steps, env steps to --fractions_of_best of the best method's final
 return); then, for evaluations that counted them, where the flips
-happen: near a block, at a switch of option, with the base rates and the
-options' usage) and <out>_curves.png (evaluation return vs env steps,
+happen: near a block (or a terrain's feature), at a switch of option,
+with the base rates and the options' usage) and <out>_curves.png (evaluation return vs env steps,
 mean over seeds with a 95% bootstrap band).
 
 A method is an agent, its variant (fine-tuned or interruptible options)
@@ -39,6 +39,20 @@ SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.cs
 LIBRARIES = {'': REPORT_LIBRARY, 'rough': ROUGH_LIBRARY}  # '': named by the agent alone
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
+# The terrains' names of the block course's metrics (a block is one kind of
+# feature): their evaluations are read under the course's names, so one set
+# of tables serves both.
+TERRAIN_METRICS = {'features_cleared_mean': 'blocks_cleared_mean',
+                   'stuck_mean': 'stuck_on_block_mean',
+                   'flips_near_feature_mean': 'flips_near_block_mean',
+                   'near_feature_fraction_mean': 'near_block_fraction_mean'}
+
+
+def _evaluation(path):
+  """An eval_<layout>.json, the terrains' metric names read as the course's."""
+  with open(path) as f:
+    summary = json.load(f)
+  return {TERRAIN_METRICS.get(k, k): v for k, v in summary.items()}
 
 
 def _run_config(run_dir):
@@ -105,8 +119,7 @@ def collect(sweep_dirs):
     method = method_name(run_dir, spec)
     for path in sorted(glob.glob(os.path.join(run_dir, 'eval_*.json'))):
       layout = os.path.basename(path)[len('eval_'):-len('.json')]
-      with open(path) as f:
-        groups[(method, layout)].append(dict(json.load(f), run=run_dir))
+      groups[(method, layout)].append(dict(_evaluation(path), run=run_dir))
   if not groups:
     raise ValueError(f'{", ".join(map(os.fspath, sweep_dirs))}: no finished runs with eval_<layout>.json files')
   return groups
@@ -128,7 +141,7 @@ def summarize_group(runs):
 def table(groups):
   rows = {key: summarize_group(runs) for key, runs in groups.items()}
   lines = ['| method | eval layout | runs | episodes | return mean +- std (episodes) | '
-           'IQM of run means [95% CI] | distance | blocks cleared | stuck | upside down |',
+           'IQM of run means [95% CI] | distance | cleared (blocks or features) | stuck | upside down |',
            '|---|---|---|---|---|---|---|---|---|---|']
   for (method, layout), r in sorted(rows.items()):
     lines.append(
@@ -162,8 +175,8 @@ def flips_table(groups):
   groups whose evaluations counted flips (older ones did not). A share of
   flips above its base rate (the share of steps near a block, of meta steps
   that switched option) points at that cause."""
-  lines = ['| method | eval layout | flips per episode | flips near a block '
-           '[steps near a block] | flips at an option switch [meta steps that switched] | '
+  lines = ['| method | eval layout | flips per episode | flips near a block or feature '
+           '[steps near one] | flips at an option switch [meta steps that switched] | '
            'option usage (share of env steps) |',
            '|---|---|---|---|---|---|']
   for (method, layout), runs in sorted(groups.items()):
@@ -345,7 +358,7 @@ def ablation_table(groups, reference, baseline=None):
   trained_on = reference[suffix:] if suffix >= 0 else ''  # '': every method
   ref = rows[(reference, 'train')]
   lines = ['| method | runs | train | x baseline | shifted | flips per episode | upside down | '
-           'blocks cleared | change in train return | P(> reference), train [95% CI] |',
+           'cleared (blocks or features) | change in train return | P(> reference), train [95% CI] |',
            '|---|---|---|---|---|---|---|---|---|---|']
   for method in sorted({m for m, l in rows if l == 'train' and m.endswith(trained_on)}):
     r = rows[(method, 'train')]

@@ -181,3 +181,20 @@ def test_ablation_table_compares_each_method_with_the_reference(tmp_path):
     aggregate.ablation_table(groups, 'nope')
   with pytest.raises(ValueError, match="baseline 'nope'"):
     aggregate.ablation_table(groups, 'dqn_meta (trained on train)', baseline='nope')
+
+
+def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_path):
+  run_dir = tmp_path / 'h0'
+  run_dir.mkdir()
+  (run_dir / 'run.json').write_text(json.dumps({'agent': 'ddpg', 'layout': 'train'}))
+  (run_dir / 'eval_train.json').write_text(json.dumps(
+      {'returns': [1.0, 3.0], 'distance_mean': 10.0, 'features_cleared_mean': 4.0,
+       'stuck_mean': 0.25, 'upside_down_mean': 0.5, 'flips_mean': 2.0,
+       'flips_near_feature_mean': 1.0, 'near_feature_fraction_mean': 0.3}))
+  groups = aggregate.collect(tmp_path)
+  markdown, rows = aggregate.table(groups)
+  row = rows[('ddpg (trained on train)', 'train')]
+  assert row['blocks_cleared_mean'] == 4.0 and row['stuck_on_block_mean'] == 0.25
+  assert '| 10.0 | 4.0 | 0.25 | 0.50 |' in markdown
+  assert '| ddpg (trained on train) | train | 2.00 | 0.50 [0.30] | - | - |' in (
+      aggregate.flips_table(groups))
