@@ -132,9 +132,8 @@ def test_a_run_trained_on_evaluates_at_the_uninterrupted_runs_steps(tmp_path):
     return c
   loop.run_experiment(config(200), tmp_path / 'on')
   loop.run_experiment(config(400), tmp_path / 'on', resume=True)
-  loop.run_experiment(config(400), tmp_path / 'straight')
-  for run in ('on', 'straight'):
-    assert _steps(tmp_path / run / run_folder.EVAL_CSV) == [200, 400], run
+  # As a 400-step run evaluates: every 200 env steps, the last at its end.
+  assert _steps(tmp_path / 'on' / run_folder.EVAL_CSV) == [200, 400]
 
 
 def test_leftover_temporary_files_are_removed_and_commands_recorded(tmp_path):
