@@ -141,7 +141,8 @@ def summarize_group(runs):
 def table(groups):
   rows = {key: summarize_group(runs) for key, runs in groups.items()}
   lines = ['| method | eval layout | runs | episodes | return mean +- std (episodes) | '
-           'IQM of run means [95% CI] | distance | cleared (blocks or features) | stuck | upside down |',
+           'IQM of run means [95% CI] | distance | cleared (blocks or features) | stuck | '
+           'upside down |',
            '|---|---|---|---|---|---|---|---|---|---|']
   for (method, layout), r in sorted(rows.items()):
     lines.append(
@@ -358,7 +359,8 @@ def ablation_table(groups, reference, baseline=None):
   trained_on = reference[suffix:] if suffix >= 0 else ''  # '': every method
   ref = rows[(reference, 'train')]
   lines = ['| method | runs | train | x baseline | shifted | flips per episode | upside down | '
-           'cleared (blocks or features) | change in train return | P(> reference), train [95% CI] |',
+           'cleared (blocks or features) | change in train return | '
+           'P(> reference), train [95% CI] |',
            '|---|---|---|---|---|---|---|---|---|---|']
   for method in sorted({m for m, l in rows if l == 'train' and m.endswith(trained_on)}):
     r = rows[(method, 'train')]

@@ -220,6 +220,10 @@ def _run_locked(config, workdir, resume, command):
           tensorboard.add_scalar(f'eval/{key}', value, progress['step'])
     logging.info('eval at step %d: return %.1f +- %.1f', progress['step'],
                  row['return_mean'], row['return_std'])
+    # The next one is due eval_every on, also after the final one: a run
+    # trained on later goes on at the uninterrupted run's schedule.
+    while progress['next_eval'] <= progress['step']:
+      progress['next_eval'] += config.eval_every
     return result
 
   total = config.total_steps
@@ -270,8 +274,6 @@ def _run_locked(config, workdir, resume, command):
         break  # the final evaluation and checkpoint follow the loop
       if progress['step'] >= progress['next_eval']:
         run_evaluation()
-        while progress['next_eval'] <= progress['step']:
-          progress['next_eval'] += config.eval_every
       if progress['step'] >= progress['next_checkpoint'] or stop['signal']:
         save_checkpoint()
         while progress['next_checkpoint'] <= progress['step']:
@@ -285,8 +287,6 @@ def _run_locked(config, workdir, resume, command):
             'written, continue with --resume', stop['signal'])
 
   result = run_evaluation()
-  while progress['next_eval'] <= progress['step']:  # a run trained on later goes on
-    progress['next_eval'] += config.eval_every      # at the uninterrupted run's schedule
   progress['wall_time'] = time.time() - start_time
   save_checkpoint()
   summary = dict(rollouts.summarize(result), steps=progress['step'],
