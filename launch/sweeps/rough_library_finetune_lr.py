@@ -1,0 +1,16 @@
+"""As rough_library_finetune.py on the training course, with the options
+fine-tuned at the DDPG baseline's learning rates (3e-4 for actor and
+critic, against fine-tuning's default 1e-4): whether the options adapt to
+the course faster within the hierarchy's 200k env steps."""
+
+from launch.configs import ddpg
+from launch.sweeps import meta_variant
+from launch.sweeps.rough_library import EVALUATE_ON
+from launch.sweeps.rough_library import LIBRARY
+
+
+def get_sweep():
+  baseline = ddpg.get_config()
+  return meta_variant(200_000, {'option_paths': LIBRARY, 'finetune': {
+      'enabled': True, 'actor_lr': baseline.actor_lr, 'critic_lr': baseline.critic_lr}},
+                      eval_every=20_000, evaluate_on=EVALUATE_ON)
