@@ -200,13 +200,19 @@ def flips_table(groups):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
-def env_steps_to_reach(run_dir, threshold):
-  """Env steps at the run's first evaluation (eval.csv) with a mean return of
-  at least `threshold`; None if none has."""
+def read_curves(run_dirs):
+  """Each run's (steps, returns) of its evaluations during training
+  (eval.csv), read once per table; empty arrays for a run without any."""
   from launch import plot  # pylint: disable=g-import-not-at-top
-  if not os.path.exists(os.path.join(run_dir, 'eval.csv')):
-    return None
-  steps, returns = plot.read_curve(run_dir)
+  empty = (np.zeros(0), np.zeros(0))
+  return {d: plot.read_curve(d) if os.path.exists(os.path.join(d, 'eval.csv')) else empty
+          for d in run_dirs}
+
+
+def env_steps_to_reach(curve, threshold):
+  """Env steps at a curve's first evaluation with a mean return of at least
+  `threshold`; None if none has."""
+  steps, returns = curve
   reached = np.flatnonzero(returns >= threshold)
   if not reached.size:
     return None
@@ -263,7 +269,8 @@ def steps_table(groups, thresholds):
   lines = [f'| method | runs | pre-training env steps | {header} |',
            '|---|---|---|' + '---|' * len(thresholds)]
   for method, run_dirs in sorted(_runs_by_method(groups).items()):
-    cells = [_steps_to_reach_cell(run_dirs, t) for t in thresholds]
+    curves = read_curves(run_dirs)
+    cells = [_steps_to_reach_cell(curves, t) for t in thresholds]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')
   return '\n'.join(lines) + '\n'
@@ -277,37 +284,27 @@ def _pretraining_cell(run_dirs):
           else 'unknown')
 
 
-def _steps_to_reach_cell(run_dirs, threshold):
+def _steps_to_reach_cell(curves, threshold):
   """Median env steps to `threshold` over the runs that reach it, and how many do."""
-  steps = [s for s in (env_steps_to_reach(d, threshold) for d in run_dirs) if s is not None]
-  reached = f'({len(steps)}/{len(run_dirs)})'
+  steps = [s for s in (env_steps_to_reach(c, threshold) for c in curves.values())
+           if s is not None]
+  reached = f'({len(steps)}/{len(curves)})'
   return f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}'
 
 
-def return_at(run_dir, step):
-  """The run's evaluation return at `step` env steps (eval.csv, linearly
+def return_at(curve, step):
+  """A curve's evaluation return at `step` env steps (linearly
   interpolated); None outside its evaluations (before the first, after the
   last)."""
-  from launch import plot  # pylint: disable=g-import-not-at-top
-  steps, returns = plot.read_curve(run_dir)
+  steps, returns = curve
   if not steps.size or not steps[0] <= step <= steps[-1]:
     return None
   return float(np.interp(step, steps, returns))
 
 
-def final_return(run_dir):
-  """The run's last evaluation return during training (eval.csv)."""
-  from launch import plot  # pylint: disable=g-import-not-at-top
-  returns = plot.read_curve(run_dir)[1]
-  if not returns.size:
-    raise ValueError(f'{run_dir}: eval.csv has no evaluation yet')
-  return float(returns[-1])
-
-
-def _no_return_at(run_dirs, step):
+def _no_return_at(curves, step):
   """Why no run of a method has a return at `step` env steps."""
-  from launch import plot  # pylint: disable=g-import-not-at-top
-  firsts = [steps[0] for steps in (plot.read_curve(d)[0] for d in run_dirs) if steps.size]
+  firsts = [steps[0] for steps, _ in curves.values() if steps.size]
   if firsts and step < min(firsts):
     return f'first evaluation at {min(firsts):,.0f}'
   return 'not trained that long'
@@ -320,7 +317,12 @@ def adaptation_table(groups, at_steps, fractions):
   (the best mean over runs of the last evaluation), with the options'
   pre-training beside them."""
   by_method = _runs_by_method(groups)
-  finals = {m: np.mean([final_return(d) for d in dirs]) for m, dirs in by_method.items()}
+  curves = {m: read_curves(dirs) for m, dirs in by_method.items()}
+  for run_dir, (steps, _) in ((d, c) for cs in curves.values() for d, c in cs.items()):
+    if not steps.size:
+      raise ValueError(f'{run_dir}: eval.csv has no evaluation yet')
+  finals = {m: np.mean([returns[-1] for _, returns in cs.values()])
+            for m, cs in curves.items()}
   best_method = max(finals, key=finals.get)
   best = finals[best_method]
   if best <= 0:
@@ -334,10 +336,11 @@ def adaptation_table(groups, at_steps, fractions):
   for method, run_dirs in sorted(by_method.items()):
     cells = []
     for step in at_steps:
-      values = [v for v in (return_at(d, step) for d in run_dirs) if v is not None]
+      values = [v for v in (return_at(c, step) for c in curves[method].values())
+                if v is not None]
       cells.append(f'{np.mean(values):.1f} ({len(values)}/{len(run_dirs)})' if values
-                   else _no_return_at(run_dirs, step))
-    cells += [_steps_to_reach_cell(run_dirs, f * best) for f in fractions]
+                   else _no_return_at(curves[method], step))
+    cells += [_steps_to_reach_cell(curves[method], f * best) for f in fractions]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')
   return '\n'.join(lines) + '\n'

@@ -6,6 +6,7 @@ import os
 import pytest
 
 from launch import aggregate
+from launch import plot
 from launch.configs.dqn_meta import ROUGH_LIBRARY
 
 
@@ -81,8 +82,8 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
   _eval_csv(tmp_path / 'sweep' / 'm1', [(1000, 10), (2000, 20), (3000, 110)])
   _eval_csv(tmp_path / 'sweep' / 'd0', [(1000, 10), (2000, 300)])
   run = tmp_path / 'sweep' / 'm0'
-  assert aggregate.env_steps_to_reach(run, 100) == 2000
-  assert aggregate.env_steps_to_reach(run, 121) is None
+  assert aggregate.env_steps_to_reach(plot.read_curve(run), 100) == 2000
+  assert aggregate.env_steps_to_reach(plot.read_curve(run), 121) is None
   assert aggregate.pretraining_env_steps(run) == 3500
   assert aggregate.pretraining_env_steps(tmp_path / 'sweep' / 'd0') == 0
   _fake_run(tmp_path / 'transfer', 'd1', 'ddpg', 'train', {'train': [1]},
@@ -149,8 +150,8 @@ def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_p
   _eval_csv(tmp_path / 'm0', [(50_000, 400), (100_000, 800)])
   _eval_csv(tmp_path / 'm1', [(50_000, 600), (100_000, 1000)])
   _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, 200), (200_000, 1000)])
-  assert aggregate.return_at(tmp_path / 'd0', 150_000) == 600.0
-  assert aggregate.return_at(tmp_path / 'm0', 200_000) is None
+  assert aggregate.return_at(plot.read_curve(tmp_path / 'd0'), 150_000) == 600.0
+  assert aggregate.return_at(plot.read_curve(tmp_path / 'm0'), 200_000) is None
   markdown = aggregate.adaptation_table(aggregate.collect(tmp_path), [20_000, 50_000, 200_000],
                                         [0.5, 0.9])
   # Best final return: ddpg's 1000 (the meta-controller's runs end at 900).
