@@ -110,20 +110,21 @@ def make_agent(config, env, seed, also_acting_in=()):
   return agent
 
 
-def warm_start(agent, config):
+def warm_start(agent, config, env_description):
   """Transfer: `agent` (a fresh DDPG) starts from the networks of the
-  checkpoint `config.agent.warm_start` names. Its observation entries must
-  be the ones that checkpoint read: on a task that offers more, name them
-  in `config.agent.observation_keys`."""
+  checkpoint `config.agent.warm_start` names. It must have been built for
+  the environment `env_description` describes (the observation entries the
+  agent reads, the action): on a task that offers more entries, name the
+  checkpoint's in `config.agent.observation_keys`."""
   path = resolve_path(config.agent.warm_start)
   payload = checkpoint.load(path, agent=config.agent.name)
-  saved = payload['env']['observation']
-  reads = agent.flatten.describe()
-  if saved['shapes'] != reads['shapes'] or saved.get('keys', list(saved['shapes'])) != reads['keys']:
+  try:
+    checkpoint.check_env(path, payload['env'], env_description)
+  except checkpoint.CheckpointError as e:
+    hint = ("; set config.agent.observation_keys to the checkpoint's entries, in its order"
+            if payload['env']['observation'] != env_description['observation'] else '')
     raise checkpoint.CheckpointError(
-        f'config.agent.warm_start={config.agent.warm_start}: the checkpoint read '
-        f"observations {saved['shapes']}, this agent reads {reads['shapes']}: set "
-        "config.agent.observation_keys to the checkpoint's, in its order")
+        f'config.agent.warm_start={config.agent.warm_start}: {e}{hint}') from None
   agent.load_networks(payload['state'], f'config.agent.warm_start={config.agent.warm_start}')
   if agent.param_noise is not None:  # explore around the loaded actor
     agent.param_noise.perturb(agent.actor, agent.generator)

@@ -182,7 +182,7 @@ def _run_locked(config, workdir, resume, command):
     torch.set_rng_state(progress.pop('torch_rng'))
     logging.info('resumed %s at step %d', workdir, progress['step'])
   elif config.agent.get('warm_start'):
-    factory.warm_start(agent, config)
+    factory.warm_start(agent, config, env_description)
   # Rows logged after the checkpoint (or, without one, every row) will be
   # logged again.
   for name in (run_folder.EPISODES_CSV, run_folder.EVAL_CSV):
