@@ -50,8 +50,8 @@ class RunInterrupted(Exception):
 
 
 def configure_torch_threads(config):
-  """For entry points (train.py, a sweep's worker): the CPU threads of the
-  process, from the config."""
+  """The CPU threads of the process, from the (validated) config: every
+  run sets them, the launcher's, a sweep's and a test's alike."""
   torch.set_num_threads(int(config.torch_threads))
 
 
@@ -126,6 +126,7 @@ def run_experiment(config, workdir, resume=False, command=None):
   signal's checkpoint.
   """
   experiment_config.validate(config)
+  configure_torch_threads(config)
   workdir = os.fspath(workdir)
   found = run_folder.existing_run_files(workdir)
   if found and not resume:

@@ -254,7 +254,6 @@ def _ray_task(sweep_dict, name, assignment, sweep_dir, command):
   import ml_collections  # pylint: disable=g-import-not-at-top
   sweep = ml_collections.ConfigDict(sweep_dict)
   try:
-    loop.configure_torch_threads(build_config(sweep, assignment))
     run_one(sweep, name, assignment, sweep_dir, command)
     return True, ''
   except Exception:  # pylint: disable=broad-except  (reported, the sweep goes on)

@@ -57,8 +57,6 @@ def main(argv):
       'runs', f'{config.task.name}_{config.agent.name}_s{config.seed}')
   command = ' '.join(['python', 'launch/train.py'] + [shlex.quote(a) for a in sys.argv[1:]])
   with cli.one_line_errors():
-    experiment_config.validate(config)
-    loop.configure_torch_threads(config)
     try:
       summary = loop.run_experiment(config, workdir, resume=flags.FLAGS.resume,
                                     command=command)
