@@ -26,15 +26,17 @@ from launch.configs import ddpg as ddpg_config
 
 def option_learner(option, finetune, observation_spec, action_spec, seed):
   """A DDPG learner holding the option checkpoint's actor, critic(s) and
-  targets, with fresh optimizers at the fine-tuning learning rates, an empty
-  replay, step counters at 0 and randomness of its own seed."""
+  targets, with fresh optimizers at the fine-tuning learning rates and
+  updates per step, an empty replay, step counters at 0 and randomness of
+  its own seed."""
   payload = option.checkpoint
   config = ddpg_config.get_config()  # the defaults of settings saved before they existed
   config.update(ml_collections.ConfigDict(json.loads(payload['config'])).agent)
   config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
                 batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
                 random_steps=0, random_steps_after_reset=0,
-                learning_starts=finetune.learning_starts)
+                learning_starts=finetune.learning_starts,
+                updates_per_step=finetune.updates_per_step)
   learner = DDPG(observation_spec, action_spec, config, seed,
                  observation_keys=option.observation_keys)
   learner.load_networks(payload['state'], f'option {option.name!r}')

@@ -118,6 +118,18 @@ def test_finetuning_trains_the_options_and_the_checkpoint_carries_them(tmp_path)
   assert trained >= 1
 
 
+def test_finetuning_updates_per_step_multiplies_each_learners_updates(tmp_path):
+  config = _finetune_config(300)
+  config.agent.finetune.updates_per_step = 2
+  loop.run_experiment(config, tmp_path / 'a')
+  saved = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']['options']
+  # A learner updates after each of its env steps from its learning_starts-th on.
+  first = config.agent.finetune.learning_starts
+  assert any(state['steps'] >= first for state in saved.values())
+  for name, state in saved.items():
+    assert state['updates'] == 2 * max(0, state['steps'] - first + 1), name
+
+
 def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_path):
   flags = ['--task=obstacles', '--agent=dqn_meta', '--config.task.time_limit=5.0',
            '--config.total_steps=600', '--config.checkpoint_every=300',

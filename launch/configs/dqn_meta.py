@@ -61,6 +61,7 @@ def get_config():
       # learned its own reward (a jump's), not the course's.
       critic_warmup=5_000,
       explore=True,               # the option's own exploration (parameter noise)
+      updates_per_step=1,         # an option learner's updates per env step it ran
   ))
   return config
 
@@ -81,6 +82,7 @@ RULES = dict(
         learning_starts=v.NONNEGATIVE_INT,
         critic_warmup=v.NONNEGATIVE_INT,
         explore=v.BOOLEAN,
+        updates_per_step=v.POSITIVE_INT,
     ),
 )
 

@@ -1,0 +1,13 @@
+"""As rough_library_finetune.py on the training course, with two updates
+of each option's learner per env step it ran (`finetune.updates_per_step=2`,
+against 1): whether more learning from the same 200k env steps moves the
+fine-tuned hierarchy further. Costs about twice the fine-tuning's compute."""
+
+from launch.sweeps import meta_variant
+from launch.sweeps.rough_library import EVALUATE_ON
+from launch.sweeps.rough_library import LIBRARY
+
+
+def get_sweep():
+  return meta_variant(200_000, {'option_paths': LIBRARY, 'finetune': {
+      'enabled': True, 'updates_per_step': 2}}, eval_every=20_000, evaluate_on=EVALUATE_ON)
