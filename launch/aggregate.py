@@ -45,7 +45,9 @@ METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
 TERRAIN_METRICS = {'features_cleared_mean': 'blocks_cleared_mean',
                    'stuck_mean': 'stuck_on_block_mean',
                    'flips_near_feature_mean': 'flips_near_block_mean',
-                   'near_feature_fraction_mean': 'near_block_fraction_mean'}
+                   'near_feature_fraction_mean': 'near_block_fraction_mean',
+                   'time_before_feature_mean': 'time_before_block_mean',
+                   'time_on_feature_mean': 'time_on_block_mean'}
 
 
 def _evaluation(path):
@@ -169,6 +171,26 @@ def table(groups):
 
 def _mean(runs, key):
   return float(np.mean([r[key] for r in runs]))
+
+
+def block_time_table(groups):
+  """Where episodes spend their time, per method and evaluation layout, for
+  groups whose evaluations timed it (older ones did not): seconds within
+  the near distance before a block or feature and on top of one, and both
+  per one cleared. The ground those zones cover is fixed by the layout, so
+  more seconds there is hesitation."""
+  lines = ['| method | eval layout | seconds before a block or feature | seconds on one | '
+           'cleared | seconds before and on, per one cleared |',
+           '|---|---|---|---|---|---|']
+  for (method, layout), runs in sorted(groups.items()):
+    if not all('time_before_block_mean' in r for r in runs):
+      continue
+    before, on = _mean(runs, 'time_before_block_mean'), _mean(runs, 'time_on_block_mean')
+    cleared = _mean(runs, 'blocks_cleared_mean')
+    per_one = f'{(before + on) / cleared:.2f}' if cleared else '-'
+    lines.append(f'| {method} | {layout} | {before:.1f} | {on:.1f} | {cleared:.1f} | '
+                 f'{per_one} |')
+  return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
 def flips_table(groups):
@@ -485,6 +507,10 @@ def main():
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '
                  'the base rates in brackets):\n\n' + flips)
+  block_time = block_time_table(groups)
+  if block_time:
+    markdown += ('\nWhere the evaluation episodes spend their time (means over the '
+                 'runs):\n\n' + block_time)
   if args.archive:  # only once every table could be made
     for sweep_dir in args.dir:
       archive(sweep_dir, args.archive)

@@ -114,6 +114,7 @@ def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
       '| dqn_meta (trained on train) | train | 2.00 | 0.50 [0.20] | 0.25 [0.40] | '
       'run 0.75, jump 0.25 |']
   assert aggregate.flips_table(aggregate.collect(tmp_path / 'old')) == ''
+  assert aggregate.block_time_table(aggregate.collect(tmp_path / 'old')) == ''
 
 
 def test_a_library_other_than_the_reports_names_its_method(tmp_path):
@@ -191,7 +192,8 @@ def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_pa
   (run_dir / 'eval_train.json').write_text(json.dumps(
       {'returns': [1.0, 3.0], 'distance_mean': 10.0, 'features_cleared_mean': 4.0,
        'stuck_mean': 0.25, 'upside_down_mean': 0.5, 'flips_mean': 2.0,
-       'flips_near_feature_mean': 1.0, 'near_feature_fraction_mean': 0.3}))
+       'flips_near_feature_mean': 1.0, 'near_feature_fraction_mean': 0.3,
+       'time_before_feature_mean': 3.0, 'time_on_feature_mean': 1.0}))
   groups = aggregate.collect(tmp_path)
   markdown, rows = aggregate.table(groups)
   row = rows[('ddpg (trained on train)', 'train')]
@@ -199,3 +201,6 @@ def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_pa
   assert '| 10.0 | 4.0 | 0.25 | 0.50 |' in markdown
   assert '| ddpg (trained on train) | train | 2.00 | 0.50 [0.30] | - | - |' in (
       aggregate.flips_table(groups))
+  # 4 s before and on features for 4 features cleared.
+  assert aggregate.block_time_table(groups).splitlines()[2:] == [
+      '| ddpg (trained on train) | train | 3.0 | 1.0 | 4.0 | 1.00 |']

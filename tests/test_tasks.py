@@ -256,6 +256,23 @@ def test_flips_near_block_counts_only_flips_close_to_a_block():
   assert metrics['near_block_fraction'] == pytest.approx(6 / 10)
 
 
+def test_time_before_and_on_blocks_counts_the_steps_in_each_zone():
+  env = hier_composer.load('obstacles', num_blocks=1, random_state=0,
+                           reset_noise_scale=0.0, near_block_distance=2.0)
+  env.reset()
+  env.task.arena.set_layout(
+      env.physics, Layout(np.array([10.0]), np.array([1.0]), np.array([0.3])))  # 10-11 m
+  # Far before, within 2 m before, on top, just past (no block ahead), far past.
+  for com_x in (2.0, 8.5, 10.5, 12.5, 20.0):
+    _set_pitch(env, 0.0)
+    _place(env, com_x)
+    env.step(np.zeros(6))
+  metrics = env.task.episode_metrics(env.physics)
+  step = env.control_timestep()
+  assert metrics['time_before_block'] == pytest.approx(step)
+  assert metrics['time_on_block'] == pytest.approx(step)
+
+
 def test_a_fall_ends_the_episode_only_when_asked():
   for ends in (False, True):
     env = hier_composer.load('run', random_state=0, fall_ends_episode=ends, fall_penalty=5.0)

@@ -125,9 +125,10 @@ def test_metrics_use_the_terrain_names():
   env.step(np.zeros(6))
   metrics = env.episode_metrics()
   assert metrics['features_cleared'] == 3
-  for key in ('stuck', 'flips_near_feature', 'near_feature_fraction', 'fell_in_gap'):
+  for key in ('stuck', 'flips_near_feature', 'near_feature_fraction', 'time_before_feature',
+              'time_on_feature', 'fell_in_gap'):
     assert key in metrics
-  assert 'blocks_cleared' not in metrics
+  assert not any('block' in key for key in metrics), sorted(metrics)
 
 
 @pytest.mark.parametrize('task_name', TERRAIN_TASKS)

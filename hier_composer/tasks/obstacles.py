@@ -11,7 +11,10 @@ whether it ended stuck on a block, how many of its flips began within
 `near_block_distance` of a block (in front of, on or just past one) and
 the fraction of its steps spent that close to one (the base rate those
 flips compare with): where a flip begins hints at its cause, a block or
-(counted by the option layer) a switch of primitive.
+(counted by the option layer) a switch of primitive. It also reports the
+seconds spent within `near_block_distance` before a block's front and on
+top of blocks: a runner that hesitates at blocks spends them there (the
+distance those zones cover is fixed by the layout).
 """
 
 import collections
@@ -34,6 +37,7 @@ class ObstacleCourse(Locomotion):
     self._stuck_distance = float(stuck_distance)
     self._near_block_distance = float(near_block_distance)
     self._flips_near_block = self._steps_near_block = 0
+    self._steps_before_block = self._steps_on_block = 0
     self._recent_x = collections.deque()
     self._torso_x = 0.0
     self._nearest = np.array([self._max_obstacle_distance, 0.0])
@@ -80,6 +84,7 @@ class ObstacleCourse(Locomotion):
     self._recent_x = collections.deque(maxlen=window_steps + 1)
     self._recent_x.append(self.torso_com_x(physics))
     self._flips_near_block = self._steps_near_block = 0
+    self._steps_before_block = self._steps_on_block = 0
 
   def after_step(self, physics, random_state):
     flips = self.flips
@@ -91,6 +96,10 @@ class ObstacleCourse(Locomotion):
     near = closest <= self._near_block_distance
     self._steps_near_block += near
     self._flips_near_block += near and self.flips > flips
+    if self._arena.features.covering(x):
+      self._steps_on_block += 1
+    elif self._nearest[0] <= self._near_block_distance:
+      self._steps_before_block += 1
 
   def ground_height(self, physics):
     """The arena's ground under the torso's center of mass (a block's top,
@@ -118,4 +127,6 @@ class ObstacleCourse(Locomotion):
     metrics['stuck_on_block'] = self.is_stuck_on_block(physics)
     metrics['flips_near_block'] = self._flips_near_block
     metrics['near_block_fraction'] = self._steps_near_block / max(self._gait['steps'], 1)
+    metrics['time_before_block'] = self._steps_before_block * self.control_timestep
+    metrics['time_on_block'] = self._steps_on_block * self.control_timestep
     return metrics

@@ -112,7 +112,9 @@ class TerrainCourse(ObstacleCourse):
     for course_name, name in (('blocks_cleared', 'features_cleared'),
                               ('stuck_on_block', 'stuck'),
                               ('flips_near_block', 'flips_near_feature'),
-                              ('near_block_fraction', 'near_feature_fraction')):
+                              ('near_block_fraction', 'near_feature_fraction'),
+                              ('time_before_block', 'time_before_feature'),
+                              ('time_on_block', 'time_on_feature')):
       metrics[name] = metrics.pop(course_name)
     metrics['fell_in_gap'] = self._in_pit
     return metrics
