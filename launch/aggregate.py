@@ -368,6 +368,31 @@ def adaptation_table(groups, at_steps, fractions):
   return '\n'.join(lines) + '\n'
 
 
+def speedup_table(groups, at_step):
+  """The adaptation benchmark's target, per pair of methods: method A's mean
+  evaluation return at `at_step` env steps, the env steps method B's runs
+  took to first reach it (median over the runs that do), and that as a
+  multiple of `at_step`."""
+  curves = {m: read_curves(dirs) for m, dirs in _runs_by_method(groups).items()}
+  lines = [f'| method A | its return at {at_step:,} | method B | B\'s env steps to that '
+           f'return | x {at_step:,} |', '|---|---|---|---|---|']
+  for a in sorted(curves):
+    values = [v for v in (return_at(c, at_step) for c in curves[a].values()) if v is not None]
+    if not values:
+      continue
+    target = float(np.mean(values))
+    for b in sorted(curves):
+      if b == a:
+        continue
+      steps = [s for s in (env_steps_to_reach(c, target) for c in curves[b].values())
+               if s is not None]
+      reached = f'({len(steps)}/{len(curves[b])})'
+      cell = f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}'
+      ratio = f'{np.median(steps) / at_step:.1f}x' if steps else '-'
+      lines.append(f'| {a} | {target:.1f} | {b} | {cell} | {ratio} |')
+  return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
+
+
 def ablation_table(groups, reference, baseline=None):
   """Each method trained on the reference's layout against the `reference`
   method: its return on `train` and `shifted` (and, with `baseline`, as a
@@ -459,6 +484,9 @@ def main():
                       help='add the adaptation table (the terrain benchmark\'s)')
   parser.add_argument('--at_steps', default='50000,200000',
                       help='comma-separated env steps for the adaptation table\'s returns')
+  parser.add_argument('--speedup_at', type=int,
+                      help='with --adaptation: the table of env steps each method took to '
+                      'reach the return every other method had at this many env steps')
   parser.add_argument('--fractions_of_best', default='0.5,0.9',
                       help='comma-separated fractions of the best final return for the '
                       'adaptation table')
@@ -495,6 +523,11 @@ def main():
     markdown += ('\nAdaptation speed (mean evaluation return during training at given '
                  'env steps; env steps to fractions of the best method\'s final return, '
                  'median over the runs that reach it):\n\n' + adaptation)
+    speedup = speedup_table(groups, args.speedup_at) if args.speedup_at else ''
+    if speedup:
+      markdown += (f'\nSpeed-up: the env steps each method B took to reach the return '
+                   f'method A had at {args.speedup_at:,} (first evaluation at or above '
+                   'it; median over the runs that reach it):\n\n' + speedup)
   if args.ablation_reference:
     try:
       ablation = ablation_table(groups, args.ablation_reference, args.baseline)

@@ -144,6 +144,22 @@ def test_a_library_other_than_the_reports_names_its_method(tmp_path):
       'dqn_meta[run_rough_ss,jump_far_rough,run_td3] (trained on train)']
 
 
+def test_speedup_table_gives_the_env_steps_to_another_methods_early_return(tmp_path):
+  _fake_run(tmp_path, 'm0', 'dqn_meta', 'train', {'train': [1]})
+  _fake_run(tmp_path, 'm1', 'dqn_meta', 'train', {'train': [1]})
+  _fake_run(tmp_path, 'd0', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+  _fake_run(tmp_path, 'd1', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+  _eval_csv(tmp_path / 'm0', [(50_000, 400), (100_000, 800)])
+  _eval_csv(tmp_path / 'm1', [(50_000, 600), (100_000, 1000)])
+  _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, 450), (200_000, 1000)])
+  _eval_csv(tmp_path / 'd1', [(50_000, 100), (100_000, 200), (200_000, 300)])
+  lines = aggregate.speedup_table(aggregate.collect(tmp_path), 50_000).splitlines()[2:]
+  # The meta-controller has 500 at 50k; one DDPG run reaches it at 200k, one never.
+  assert lines == [
+      '| ddpg (trained on train) | 100.0 | dqn_meta (trained on train) | 50,000 (2/2) | 1.0x |',
+      '| dqn_meta (trained on train) | 500.0 | ddpg (trained on train) | 200,000 (1/2) | 4.0x |']
+
+
 def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_path):
   _fake_run(tmp_path, 'm0', 'dqn_meta', 'train', {'train': [1]})
   _fake_run(tmp_path, 'm1', 'dqn_meta', 'train', {'train': [1]})
