@@ -145,6 +145,12 @@ class OptionEnvironment(dm_env.Environment):
     return self._env
 
   @property
+  def current_option(self):
+    """Index of the option chosen at the latest meta step (None before the
+    episode's first): the one running during that meta step's env steps."""
+    return self._previous
+
+  @property
   def physics(self):
     return self._env.physics
 

@@ -3,6 +3,7 @@ checkpoint with its environment: shared by training (launch/loop.py),
 launch/evaluate.py, the export of primitives, the sweeps and the harvest of
 start states (launch/harvest_states.py)."""
 
+import collections
 import json
 import os
 
@@ -211,3 +212,66 @@ def harvest_states(path, task_name, task_overrides, episodes, every, keep, seed)
   recorder = StepRecorder(env, record, every=every)
   evaluate(env, agent, episodes, on_step=recorder.on_step)
   return qpos, qvel, upside_down
+
+
+# Zones of a course by the distance to the next feature ahead (speed_profile):
+# on one, then up to each of ZONE_EDGES (m) before one, then farther.
+ZONES = ('on a feature', 'within 1 m before', '1-4 m before', 'farther')
+ZONE_EDGES = (1.0, 4.0)
+
+
+def course_zone(task, physics):
+  """The zone of ZONES the torso is in."""
+  if task.is_over_block(physics):
+    return ZONES[0]
+  ahead = task.nearest_obstacle(physics)[0]
+  for name, edge in zip(ZONES[1:], ZONE_EDGES):
+    if ahead <= edge:
+      return name
+  return ZONES[-1]
+
+
+def speed_profile(path, task_name, layout, episodes, seed):
+  """Where on a course the policy at `path` is slow (launch/speed_profile.py),
+  over `episodes` deterministic episodes on `layout`. Per zone of ZONES: the
+  share of env steps and the mean forward speed (m/s),
+  and per option (under the option layer) its share of the zone's steps
+  and its speed there. Also the episodes' mean return."""
+  agent, env, config = load_agent(path, task_name, {'layout': layout}, seed)
+  low_level = env.environment if isinstance(env, OptionEnvironment) else env
+  if not hasattr(low_level.task, 'nearest_obstacle'):
+    raise experiment_config.ConfigError(
+        f'task {config.task.name!r} has no features ahead: expected a course task')
+  dt = low_level.control_timestep()
+  steps = collections.Counter()      # (zone, option) -> env steps
+  distance = collections.Counter()   # (zone, option) -> m covered
+  last = {}                          # the previous step's torso x and zone
+
+  def record(environment, episode):
+    task, physics = environment.task, environment.physics
+    x = task.torso_com_x(physics)
+    if last.get('episode') == episode:
+      option = env.options[env.current_option].name if low_level is not env else None
+      steps[(last['zone'], option)] += 1
+      distance[(last['zone'], option)] += x - last['x']
+    last.update(episode=episode, x=x, zone=course_zone(task, physics))
+
+  recorder = StepRecorder(env, record)
+  result = evaluate(env, agent, episodes, on_step=recorder.on_step)
+  total = sum(steps.values())
+  zones = {}
+  for name in ZONES:
+    keys = [k for k in steps if k[0] == name]
+    zone_steps = sum(steps[k] for k in keys)
+    entry = {'share': zone_steps / total,
+             'speed': sum(distance[k] for k in keys) / (zone_steps * dt) if zone_steps else None}
+    if low_level is not env:
+      entry['options'] = {
+          option: {'share': steps[(name, option)] / zone_steps,
+                   'speed': distance[(name, option)] / (steps[(name, option)] * dt)}
+          for _, option in sorted(keys) if zone_steps}
+    zones[name] = entry
+  return {'checkpoint': os.fspath(path), 'task': config.task.name, 'layout': layout,
+          'episodes': episodes, 'seed': seed,
+          'return_mean': float(np.mean(result['returns'])),
+          'speed': sum(distance.values()) / (total * dt), 'zones': zones}

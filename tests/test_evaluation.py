@@ -137,3 +137,33 @@ def test_meta_gif_shows_every_env_step_of_the_first_seconds(tmp_path):
   # 2 s of 0.05 s env steps, every 5th one, plus the reset: 9 frames, though
   # a meta step lasts 10 env steps.
   assert Image.open(gif).n_frames == 9
+
+
+def _check_profile(summary):
+  zones = summary['zones']
+  assert list(zones) == list(rollouts.ZONES)
+  assert sum(z['share'] for z in zones.values()) == pytest.approx(1.0)
+  # The zones' speeds, weighted by their shares, make the overall speed.
+  assert sum(z['share'] * z['speed'] for z in zones.values() if z['share']) == pytest.approx(
+      summary['speed'])
+
+
+def test_speed_profile_splits_the_steps_by_zone_and_option():
+  summary = rollouts.speed_profile(os.path.join(ROOT, 'checkpoints', 'hierarchy',
+                                               'meta_rough_finetune.pt'),
+                                  None, 'train', 1, 0)
+  _check_profile(summary)
+  for entry in summary['zones'].values():
+    if entry['share']:
+      assert sum(o['share'] for o in entry['options'].values()) == pytest.approx(1.0)
+      assert set(entry['options']) <= {'run_rough', 'jump_far_rough', 'run_td3'}
+  # The policy runs forward, so it passes blocks: every zone has steps.
+  assert all(entry['share'] > 0 for entry in summary['zones'].values())
+
+
+def test_speed_profile_of_a_flat_policy_and_a_task_without_features(tiny_ddpg_run):
+  summary = rollouts.speed_profile(tiny_ddpg_run / 'checkpoint.pt', 'obstacles', 'train', 1, 0)
+  _check_profile(summary)
+  assert all('options' not in entry for entry in summary['zones'].values())
+  with pytest.raises(ConfigError, match="task 'run' has no such setting"):
+    rollouts.speed_profile(tiny_ddpg_run / 'checkpoint.pt', 'run', 'train', 1, 0)

@@ -1,0 +1,58 @@
+r"""Where on a course a policy is slow: its forward speed and the share of
+env steps in each zone by the distance to the next feature ahead (on top of
+one, within 1 m before one, 1-4 m before, farther), and, under the option
+layer, which option ran there and how fast.
+
+    python launch/speed_profile.py --checkpoint=checkpoints/hierarchy/meta_rough_finetune.pt \
+        --layout=train --episodes=20 --json=docs/runs/speed_profile/meta_rough_finetune.json
+
+A runner that hesitates at blocks shows it as a low speed in the zones at
+and on them; the course's episode metrics `time_before_block` and
+`time_on_block` count the same time per episode, this says who spent it.
+Deterministic episodes, seeded like launch/evaluate.py's.
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+# pylint: disable=wrong-import-position
+from absl import app
+from absl import flags
+import torch
+
+from launch import cli
+from launch import rollouts
+from launch import run_folder
+from launch.configs import experiment as experiment_config
+
+flags.DEFINE_string('checkpoint', None, 'Checkpoint to profile.', required=True)
+flags.DEFINE_string('task', None, 'A course task (default: the checkpoint\'s).')
+flags.DEFINE_string('layout', 'train', 'Layout of the course.')
+flags.DEFINE_integer('episodes', 20, 'Episodes to run (>= 1).')
+flags.DEFINE_integer('seed', experiment_config.EVALUATION_SEED,
+                     'Seed of the evaluation environment.')
+flags.DEFINE_string('json', None, 'Write the profile here as JSON.')
+
+
+def main(argv):
+  del argv
+  f = flags.FLAGS
+  torch.set_num_threads(1)
+  with cli.one_line_errors():
+    cli.check_evaluation_outputs(f.episodes, f.json, None, 1)
+    summary = rollouts.speed_profile(f.checkpoint, f.task, f.layout, f.episodes, f.seed)
+  print(f"return {summary['return_mean']:.1f}, mean speed {summary['speed']:.2f} m/s")
+  for name, entry in summary['zones'].items():
+    speed = '-' if entry['speed'] is None else f"{entry['speed']:.2f}"
+    options = ', '.join(f"{o} {v['share']:.0%} at {v['speed']:.2f}"
+                        for o, v in entry.get('options', {}).items())
+    print(f"{name:>18s}: {entry['share']:.0%} of steps at {speed} m/s"
+          + (f' ({options})' if options else ''))
+  if f.json:
+    run_folder.write_json(f.json, summary)
+
+
+if __name__ == '__main__':
+  app.run(main)
