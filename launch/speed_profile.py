@@ -4,7 +4,7 @@ one, within 1 m before one, 1-4 m before, farther), and, under the option
 layer, which option ran there and how fast.
 
     python launch/speed_profile.py --checkpoint=checkpoints/hierarchy/meta_rough_finetune.pt \
-        --layout=train --episodes=20 --json=docs/runs/speed_profile/meta_rough_finetune.json
+        --layout=train --episodes=20 --markdown=docs/speed_profile_hierarchy.md
 
 A runner that hesitates at blocks shows it as a low speed in the zones at
 and on them; the course's episode metrics `time_before_block` and
@@ -34,6 +34,7 @@ flags.DEFINE_integer('episodes', 20, 'Episodes to run (>= 1).')
 flags.DEFINE_integer('seed', experiment_config.EVALUATION_SEED,
                      'Seed of the evaluation environment.')
 flags.DEFINE_string('json', None, 'Write the profile here as JSON.')
+flags.DEFINE_string('markdown', None, 'Write its table here (.md).')
 
 
 def main(argv):
@@ -42,16 +43,30 @@ def main(argv):
   torch.set_num_threads(1)
   with cli.one_line_errors():
     cli.check_evaluation_outputs(f.episodes, f.json, None, 1)
+    if f.markdown:
+      cli.check_writable('--markdown', f.markdown)
     summary = rollouts.speed_profile(f.checkpoint, f.task, f.layout, f.episodes, f.seed)
-  print(f"return {summary['return_mean']:.1f}, mean speed {summary['speed']:.2f} m/s")
+  markdown = profile_table(summary)
+  print(markdown)
+  if f.markdown:
+    run_folder.write_text(f.markdown, markdown)
+  if f.json:
+    run_folder.write_json(f.json, summary)
+
+
+def profile_table(summary):
+  """The profile as a markdown table (one row per zone)."""
+  lines = [f"`{summary['checkpoint']}` on `{summary['task']}` ({summary['layout']}), "
+           f"{summary['episodes']} episodes: return {summary['return_mean']:.1f}, "
+           f"mean speed {summary['speed']:.2f} m/s", '',
+           '| zone | share of env steps | speed (m/s) | options there: share of the zone, speed |',
+           '|---|---|---|---|']
   for name, entry in summary['zones'].items():
     speed = '-' if entry['speed'] is None else f"{entry['speed']:.2f}"
     options = ', '.join(f"{o} {v['share']:.0%} at {v['speed']:.2f}"
-                        for o, v in entry.get('options', {}).items())
-    print(f"{name:>18s}: {entry['share']:.0%} of steps at {speed} m/s"
-          + (f' ({options})' if options else ''))
-  if f.json:
-    run_folder.write_json(f.json, summary)
+                        for o, v in entry.get('options', {}).items()) or '-'
+    lines.append(f"| {name} | {entry['share']:.0%} | {speed} | {options} |")
+  return '\n'.join(lines) + '\n'
 
 
 if __name__ == '__main__':
