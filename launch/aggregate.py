@@ -179,17 +179,17 @@ def block_time_table(groups):
   the near distance before a block or feature and on top of one, and both
   per one cleared. The ground those zones cover is fixed by the layout, so
   more seconds there is hesitation."""
-  lines = ['| method | eval layout | seconds before a block or feature | seconds on one | '
+  lines = ['| method | eval layout | runs | seconds before a block or feature | seconds on one | '
            'cleared | seconds before and on, per one cleared |',
-           '|---|---|---|---|---|---|']
+           '|---|---|---|---|---|---|---|']
   for (method, layout), runs in sorted(groups.items()):
     if not all('time_before_block_mean' in r for r in runs):
       continue
     before, on = _mean(runs, 'time_before_block_mean'), _mean(runs, 'time_on_block_mean')
     cleared = _mean(runs, 'blocks_cleared_mean')
     per_one = f'{(before + on) / cleared:.2f}' if cleared else '-'
-    lines.append(f'| {method} | {layout} | {before:.1f} | {on:.1f} | {cleared:.1f} | '
-                 f'{per_one} |')
+    lines.append(f'| {method} | {layout} | {len(runs)} | {before:.1f} | {on:.1f} | '
+                 f'{cleared:.1f} | {per_one} |')
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 

@@ -219,4 +219,4 @@ def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_pa
       aggregate.flips_table(groups))
   # 4 s before and on features for 4 features cleared.
   assert aggregate.block_time_table(groups).splitlines()[2:] == [
-      '| ddpg (trained on train) | train | 3.0 | 1.0 | 4.0 | 1.00 |']
+      '| ddpg (trained on train) | train | 1 | 3.0 | 1.0 | 4.0 | 1.00 |']
