@@ -85,7 +85,8 @@ def _library_name(option_paths):
 def method_name(run_dir, spec):
   """E.g. 'dqn_meta+finetune (trained on train)': the agent, the options'
   library when it is not the report's ('dqn_meta[rough]'), then each switch
-  that makes a variant: fine-tuned or interruptible options, TD3's switches
+  that makes a variant: fine-tuned options (with their settings that are not
+  the defaults, '+finetune(lr=0.0003)'), interruptible options, TD3's switches
   on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, harvested start states."""
   config = _run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
@@ -94,7 +95,7 @@ def method_name(run_dir, spec):
   if library:
     name += f'[{library}]'
   if agent.get('finetune', {}).get('enabled'):
-    name += '+finetune'
+    name += '+finetune' + _finetune_settings(agent['finetune'])
   if agent.get('interrupt_every'):
     name += f"+interrupt{agent['interrupt_every']}"
   if agent.get('twin_critics'):
@@ -106,6 +107,21 @@ def method_name(run_dir, spec):
   if task.get('start_state_probability'):
     name += '+start_states'
   return f"{name} (trained on {spec['layout']})" if spec['layout'] else name
+
+
+def _finetune_settings(finetune):
+  """The fine-tuning settings that differ from the defaults, e.g.
+  '(lr=0.0003)' or '(updates_per_step=2)'; '' for the defaults (a setting
+  saved before it existed has its default)."""
+  from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
+  defaults = dqn_meta.get_config().finetune
+  differ = {k: finetune[k] for k in sorted(defaults) if k != 'enabled'
+            and k in finetune and finetune[k] != defaults[k]}
+  if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:
+    differ = dict(lr=differ.pop('actor_lr'), **{k: v for k, v in differ.items()
+                                                 if k != 'critic_lr'})
+  return '(' + ','.join(f'{k}={v:g}' if isinstance(v, float) else f'{k}={v}'
+                        for k, v in differ.items()) + ')' if differ else ''
 
 
 def collect(sweep_dirs):

@@ -54,10 +54,19 @@ def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
             dict(meta, finetune={'enabled': True}))
   _fake_run(tmp_path / 'cut', 's0', 'dqn_meta', 'train', {'train': [5, 6]},
             dict(meta, interrupt_every=5))
-  groups = aggregate.collect([tmp_path / 'frozen', tmp_path / 'tuned', tmp_path / 'cut'])
-  assert sorted(m for m, _ in groups) == ['dqn_meta (trained on train)',
-                                          'dqn_meta+finetune (trained on train)',
-                                          'dqn_meta+interrupt5 (trained on train)']
+  # Fine-tuning settings other than the defaults name their own variant.
+  _fake_run(tmp_path / 'fast', 's0', 'dqn_meta', 'train', {'train': [7]},
+            dict(meta, finetune={'enabled': True, 'actor_lr': 3e-4, 'critic_lr': 3e-4,
+                                 'critic_warmup': 5_000}))
+  _fake_run(tmp_path / 'more', 's0', 'dqn_meta', 'train', {'train': [8]},
+            dict(meta, finetune={'enabled': True, 'updates_per_step': 2, 'critic_lr': 3e-4}))
+  groups = aggregate.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more')])
+  assert sorted(m for m, _ in groups) == [
+      'dqn_meta (trained on train)',
+      'dqn_meta+finetune (trained on train)',
+      'dqn_meta+finetune(critic_lr=0.0003,updates_per_step=2) (trained on train)',
+      'dqn_meta+finetune(lr=0.0003) (trained on train)',
+      'dqn_meta+interrupt5 (trained on train)']
 
 
 def _eval_csv(run_dir, rows):
