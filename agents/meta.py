@@ -26,9 +26,10 @@ from launch.configs import ddpg as ddpg_config
 
 def option_learner(option, finetune, observation_spec, action_spec, seed):
   """A DDPG learner holding the option checkpoint's actor, critic(s) and
-  targets, with fresh optimizers at the fine-tuning learning rates and
-  updates per step, an empty replay, step counters at 0 and randomness of
-  its own seed."""
+  targets (the rest of its settings the option's own), with fresh
+  optimizers at the fine-tuning learning rates, fine-tuning's updates per
+  step (not the option's), an empty replay, step counters at 0 and
+  randomness of its own seed."""
   payload = option.checkpoint
   config = ddpg_config.get_config()  # the defaults of settings saved before they existed
   config.update(ml_collections.ConfigDict(json.loads(payload['config'])).agent)

@@ -10,13 +10,16 @@ probability of improvement between methods; then per method the env steps
 its runs took to reach each of --thresholds, with the options' pre-training
 steps beside them; with --adaptation, the terrain benchmark's table (return
 at --at_steps, env steps to --fractions_of_best of the best method's final
-return); then, for evaluations that counted them, where the flips
+return) and, with --speedup_at=N, the env steps each method took to reach
+the return every other method had at N; with --ablation_reference, the
+ablation table; then, for evaluations that counted them, where the flips
 happen: near a block (or a terrain's feature), at a switch of option,
-with the base rates and the options' usage) and <out>_curves.png (evaluation return vs env steps,
+with the base rates and the options' usage, and the seconds spent before
+and on blocks) and <out>_curves.png (evaluation return vs env steps,
 mean over seeds with a 95% bootstrap band).
 
-A method is an agent, its variant (fine-tuned or interruptible options)
-and the layout it was trained on; the evaluation layouts are the run's
+A method is an agent, its variant (fine-tuned or interruptible options,
+see method_name) and the layout it was trained on; the evaluation layouts are the run's
 eval_<layout>.json files. Several --dir flags pool their runs into one table.
 """
 
@@ -358,7 +361,8 @@ def adaptation_table(groups, at_steps, fractions):
   curves = {m: read_curves(dirs) for m, dirs in by_method.items()}
   for run_dir, (steps, _) in ((d, c) for cs in curves.values() for d, c in cs.items()):
     if not steps.size:
-      raise ValueError(f'{run_dir}: eval.csv has no evaluation yet')
+      raise ValueError(f'{run_dir}: no evaluation during training yet (eval.csv missing '
+                       'or empty)')
   finals = {m: np.mean([returns[-1] for _, returns in cs.values()])
             for m, cs in curves.items()}
   best_method = max(finals, key=finals.get)
@@ -390,8 +394,8 @@ def speedup_table(groups, at_step):
   took to first reach it (median over the runs that do), and that as a
   multiple of `at_step`."""
   curves = {m: read_curves(dirs) for m, dirs in _runs_by_method(groups).items()}
-  lines = [f'| method A | its return at {at_step:,} | method B | B\'s env steps to that '
-           f'return | x {at_step:,} |', '|---|---|---|---|---|']
+  lines = [f'| method A | its return at {at_step:,} (its runs there) | method B | B\'s env '
+           f'steps to that return | x {at_step:,} |', '|---|---|---|---|---|']
   for a in sorted(curves):
     values = [v for v in (return_at(c, at_step) for c in curves[a].values()) if v is not None]
     if not values:
@@ -405,7 +409,8 @@ def speedup_table(groups, at_step):
       reached = f'({len(steps)}/{len(curves[b])})'
       cell = f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}'
       ratio = f'{np.median(steps) / at_step:.1f}x' if steps else '-'
-      lines.append(f'| {a} | {target:.1f} | {b} | {cell} | {ratio} |')
+      lines.append(f'| {a} | {target:.1f} ({len(values)}/{len(curves[a])}) | {b} | {cell} | '
+                   f'{ratio} |')
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
@@ -514,6 +519,8 @@ def main():
   parser.add_argument('--archive', help='also copy the runs\' small files to '
                       '<archive>/<sweep folder name>/')
   args = parser.parse_args()
+  if args.speedup_at and not args.adaptation:
+    parser.error('--speedup_at: expected with --adaptation')
   numbers = {}
   for flag in ('thresholds', 'at_steps', 'fractions_of_best'):
     text = getattr(args, flag)

@@ -215,7 +215,8 @@ def harvest_states(path, task_name, task_overrides, episodes, every, keep, seed)
 
 
 # Zones of a course by the distance to the next feature ahead (speed_profile):
-# on one, then up to each of ZONE_EDGES (m) before one, then farther.
+# on one, then up to each of ZONE_EDGES (m) before one (the first is the
+# course's default near_block_distance), then farther.
 ZONES = ('on a feature', 'within 1 m before', '1-4 m before', 'farther')
 ZONE_EDGES = (1.0, 4.0)
 
@@ -233,45 +234,49 @@ def course_zone(task, physics):
 
 def speed_profile(path, task_name, layout, episodes, seed):
   """Where on a course the policy at `path` is slow (launch/speed_profile.py),
-  over `episodes` deterministic episodes on `layout`. Per zone of ZONES: the
-  share of env steps and the mean forward speed (m/s),
-  and per option (under the option layer) its share of the zone's steps
-  and its speed there. Also the episodes' mean return."""
+  over `episodes` deterministic episodes on `layout`. Each env step counts
+  in the zone of ZONES where it ended (as the course's `time_before_block`
+  and `time_on_block` count it) and for the option that ran it. Per zone:
+  the share of env steps and the mean forward speed (m/s) and, under the
+  option layer, each option's share of the zone's steps and its speed
+  there. Also the episodes' mean return and the env steps counted."""
+  config = load_config(path, task_name)[1]
+  if 'layout' not in config.task:
+    raise experiment_config.ConfigError(
+        f'task {config.task.name!r} has no features ahead: expected a course task '
+        '(pass --task=obstacles or a terrain)')
   agent, env, config = load_agent(path, task_name, {'layout': layout}, seed)
   low_level = env.environment if isinstance(env, OptionEnvironment) else env
-  if not hasattr(low_level.task, 'nearest_obstacle'):
-    raise experiment_config.ConfigError(
-        f'task {config.task.name!r} has no features ahead: expected a course task')
   dt = low_level.control_timestep()
   steps = collections.Counter()      # (zone, option) -> env steps
   distance = collections.Counter()   # (zone, option) -> m covered
-  last = {}                          # the previous step's torso x and zone
+  last = {}                          # the previous record's episode and torso x
 
   def record(environment, episode):
     task, physics = environment.task, environment.physics
     x = task.torso_com_x(physics)
-    if last.get('episode') == episode:
-      option = env.options[env.current_option].name if low_level is not env else None
-      steps[(last['zone'], option)] += 1
-      distance[(last['zone'], option)] += x - last['x']
-    last.update(episode=episode, x=x, zone=course_zone(task, physics))
+    if last.get('episode') == episode:  # not the reset's record: an env step ended here
+      key = (course_zone(task, physics),
+             env.options[env.current_option].name if low_level is not env else None)
+      steps[key] += 1
+      distance[key] += x - last['x']
+    last.update(episode=episode, x=x)
 
   recorder = StepRecorder(env, record)
   result = evaluate(env, agent, episodes, on_step=recorder.on_step)
   total = sum(steps.values())
   zones = {}
   for name in ZONES:
-    keys = [k for k in steps if k[0] == name]
+    keys = sorted(k for k in steps if k[0] == name)
     zone_steps = sum(steps[k] for k in keys)
     entry = {'share': zone_steps / total,
              'speed': sum(distance[k] for k in keys) / (zone_steps * dt) if zone_steps else None}
     if low_level is not env:
-      entry['options'] = {
-          option: {'share': steps[(name, option)] / zone_steps,
-                   'speed': distance[(name, option)] / (steps[(name, option)] * dt)}
-          for _, option in sorted(keys) if zone_steps}
+      entry['options'] = {option: {'share': steps[k] / zone_steps,
+                                   'speed': distance[k] / (steps[k] * dt)}
+                          for k in keys for option in (k[1],)}
     zones[name] = entry
   return {'checkpoint': os.fspath(path), 'task': config.task.name, 'layout': layout,
-          'episodes': episodes, 'seed': seed,
+          'episodes': episodes, 'seed': seed, 'env_steps': total,
           'return_mean': float(np.mean(result['returns'])),
           'speed': sum(distance.values()) / (total * dt), 'zones': zones}

@@ -7,9 +7,10 @@ layer, which option ran there and how fast.
         --layout=train --episodes=20 --markdown=docs/speed_profile_hierarchy.md
 
 A runner that hesitates at blocks shows it as a low speed in the zones at
-and on them; the course's episode metrics `time_before_block` and
-`time_on_block` count the same time per episode, this says who spent it.
-Deterministic episodes, seeded like launch/evaluate.py's.
+and on them. Each env step counts in the zone where it ended: the course's
+episode metrics `time_before_block` and `time_on_block` count the same
+steps (at their default near_block_distance of 1 m); this says which
+option spent them. Deterministic episodes, seeded like launch/evaluate.py's.
 """
 
 import os

@@ -165,8 +165,10 @@ def test_speedup_table_gives_the_env_steps_to_another_methods_early_return(tmp_p
   lines = aggregate.speedup_table(aggregate.collect(tmp_path), 50_000).splitlines()[2:]
   # The meta-controller has 500 at 50k; one DDPG run reaches it at 200k, one never.
   assert lines == [
-      '| ddpg (trained on train) | 100.0 | dqn_meta (trained on train) | 50,000 (2/2) | 1.0x |',
-      '| dqn_meta (trained on train) | 500.0 | ddpg (trained on train) | 200,000 (1/2) | 4.0x |']
+      '| ddpg (trained on train) | 100.0 (2/2) | dqn_meta (trained on train) | 50,000 (2/2) | '
+      '1.0x |',
+      '| dqn_meta (trained on train) | 500.0 (2/2) | ddpg (trained on train) | 200,000 (1/2) | '
+      '4.0x |']
 
 
 def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_path):

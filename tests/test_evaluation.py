@@ -149,21 +149,30 @@ def _check_profile(summary):
 
 
 def test_speed_profile_splits_the_steps_by_zone_and_option():
-  summary = rollouts.speed_profile(os.path.join(ROOT, 'checkpoints', 'hierarchy',
-                                               'meta_rough_finetune.pt'),
-                                  None, 'train', 1, 0)
+  path = os.path.join(ROOT, 'checkpoints', 'hierarchy', 'meta_rough_finetune.pt')
+  summary = rollouts.speed_profile(path, None, 'train', 1, 0)
   _check_profile(summary)
-  for entry in summary['zones'].values():
-    if entry['share']:
-      assert sum(o['share'] for o in entry['options'].values()) == pytest.approx(1.0)
-      assert set(entry['options']) <= {'run_rough', 'jump_far_rough', 'run_td3'}
+  # The same episode evaluated: its metrics count the same steps.
+  agent, env, _ = rollouts.load_agent(path, None, {'layout': 'train'}, 0)
+  metrics = rollouts.evaluate(env, agent, 1)['metrics'][0]
+  steps, dt = summary['env_steps'], env.environment.control_timestep()
+  zones = summary['zones']
+  assert zones['on a feature']['share'] * steps * dt == pytest.approx(metrics['time_on_block'])
+  assert zones['within 1 m before']['share'] * steps * dt == pytest.approx(
+      metrics['time_before_block'])
+  for option in env.options:
+    runs = sum(z['share'] * z['options'].get(option.name, {'share': 0})['share']
+               for z in zones.values())
+    assert runs == pytest.approx(metrics[f'usage/{option.name}']), option.name
+  for entry in zones.values():
+    assert sum(o['share'] for o in entry['options'].values()) == pytest.approx(1.0)
   # The policy runs forward, so it passes blocks: every zone has steps.
-  assert all(entry['share'] > 0 for entry in summary['zones'].values())
+  assert all(entry['share'] > 0 for entry in zones.values())
 
 
 def test_speed_profile_of_a_flat_policy_and_a_task_without_features(tiny_ddpg_run):
   summary = rollouts.speed_profile(tiny_ddpg_run / 'checkpoint.pt', 'obstacles', 'train', 1, 0)
   _check_profile(summary)
   assert all('options' not in entry for entry in summary['zones'].values())
-  with pytest.raises(ConfigError, match="task 'run' has no such setting"):
-    rollouts.speed_profile(tiny_ddpg_run / 'checkpoint.pt', 'run', 'train', 1, 0)
+  with pytest.raises(ConfigError, match="task 'run' has no features ahead"):
+    rollouts.speed_profile(tiny_ddpg_run / 'checkpoint.pt', None, 'train', 1, 0)

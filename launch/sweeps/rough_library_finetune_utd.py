@@ -1,7 +1,10 @@
 """As rough_library_finetune.py on the training course, with two updates
 of each option's learner per env step it ran (`finetune.updates_per_step=2`,
 against 1): whether more learning from the same 200k env steps moves the
-fine-tuned hierarchy further. Costs about twice the fine-tuning's compute."""
+fine-tuned hierarchy further. Costs about twice the fine-tuning's compute.
+The critic-only warm-up (`finetune.critic_warmup`, 5,000) counts updates,
+as it does at 1 per step, so here the actors start after half as many of
+their option's env steps (2,500)."""
 
 from launch.sweeps import meta_variant
 from launch.sweeps.rough_library import EVALUATE_ON
