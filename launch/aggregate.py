@@ -359,10 +359,11 @@ def adaptation_table(groups, at_steps, fractions):
   pre-training beside them."""
   by_method = _runs_by_method(groups)
   curves = {m: read_curves(dirs) for m, dirs in by_method.items()}
-  for run_dir, (steps, _) in ((d, c) for cs in curves.values() for d, c in cs.items()):
-    if not steps.size:
-      raise ValueError(f'{run_dir}: no evaluation during training yet (eval.csv missing '
-                       'or empty)')
+  for method_curves in curves.values():
+    for run_dir, (steps, _) in method_curves.items():
+      if not steps.size:
+        raise ValueError(f'{run_dir}: no evaluation during training yet (eval.csv missing '
+                         'or empty)')
   finals = {m: np.mean([returns[-1] for _, returns in cs.values()])
             for m, cs in curves.items()}
   best_method = max(finals, key=finals.get)

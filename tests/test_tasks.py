@@ -236,12 +236,18 @@ def test_flips_count_each_turn_from_upright_to_upside_down():
   assert env.task.flips == 0
 
 
-def test_flips_near_block_counts_only_flips_close_to_a_block():
+def _one_block_course():
+  """The course with one block, 10-11 m, and 2 m as 'near' it."""
   env = hier_composer.load('obstacles', num_blocks=1, random_state=0,
                            reset_noise_scale=0.0, near_block_distance=2.0)
   env.reset()
   env.task.arena.set_layout(
-      env.physics, Layout(np.array([10.0]), np.array([1.0]), np.array([0.3])))  # 10-11 m
+      env.physics, Layout(np.array([10.0]), np.array([1.0]), np.array([0.3])))
+  return env
+
+
+def test_flips_near_block_counts_only_flips_close_to_a_block():
+  env = _one_block_course()
   for com_x, near in ((2.0, False), (8.5, True), (10.5, True), (12.5, True), (20.0, False)):
     _set_pitch(env, 0.0)
     env.step(np.zeros(6))
@@ -257,11 +263,7 @@ def test_flips_near_block_counts_only_flips_close_to_a_block():
 
 
 def test_time_before_and_on_blocks_counts_the_steps_in_each_zone():
-  env = hier_composer.load('obstacles', num_blocks=1, random_state=0,
-                           reset_noise_scale=0.0, near_block_distance=2.0)
-  env.reset()
-  env.task.arena.set_layout(
-      env.physics, Layout(np.array([10.0]), np.array([1.0]), np.array([0.3])))  # 10-11 m
+  env = _one_block_course()
   # Far before, within 2 m before, on top, just past (no block ahead), far past.
   for com_x in (2.0, 8.5, 10.5, 12.5, 20.0):
     _set_pitch(env, 0.0)
