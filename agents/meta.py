@@ -10,9 +10,11 @@ transitions its option ran: `observe` queues them, `update` feeds them to
 the learner one at a time, each followed by one of its updates (the order
 of a DDPG agent training on those steps itself). The options `follow` their learners, so every environment whose
 options are attached (`attach`: training and evaluation) acts with the
-weights as they train. The checkpoint carries the learners (networks,
-optimizers, replay, counters, RNG); with frozen options it is exactly the
-DQN's.
+weights as they train. With `residual.enabled` instead, one residual
+learner (agents/residual.py) learns a correction of every option's action
+from all the low-level transitions, the options themselves frozen. The
+checkpoint carries the learners (networks, optimizers, replay, counters,
+RNG); with frozen options and no residual it is exactly the DQN's.
 """
 
 import json
@@ -21,6 +23,7 @@ import ml_collections
 
 from agents.ddpg import DDPG
 from agents.dqn import DQN
+from agents.residual import Residual
 from launch.configs import ddpg as ddpg_config
 
 
@@ -48,7 +51,8 @@ def option_learner(option, finetune, observation_spec, action_spec, seed):
 
 
 class MetaController(DQN):
-  """DQN over the options; with `config.finetune.enabled`, their learners too.
+  """DQN over the options; with `config.finetune.enabled`, their learners
+too; with `config.residual.enabled`, the residual learner.
 
   `options`: the training environment's options (one per meta action);
   `low_level_action_spec`: the wrapped environment's action spec.
@@ -67,28 +71,40 @@ class MetaController(DQN):
       for i, option in enumerate(self.options):
         self.learners[option.name] = option_learner(
             option, self.finetune, observation_spec, low_level_action_spec, seed + i)
+    self.residual = None
+    if config.residual.enabled:
+      if self.finetune.enabled:
+        raise ValueError('finetune.enabled and residual.enabled: expected at most one')
+      self.residual = Residual(self.options, self.flatten, low_level_action_spec,
+                               config.residual, seed + len(self.options))
     self.attach(self.options, explore=self.finetune.explore)
-    self._pending = []  # (learner, low-level transition) not yet learned from
+    self._pending = []  # (learner, its transition, its critic warm-up) not yet learned from
 
   def attach(self, options, explore=False):
     """Makes `options` (any environment's, in meta-action order) act with
     the fine-tuned weights; `explore` for a training environment."""
-    for option in options:
+    for index, option in enumerate(options):
       if option.name in self.learners:
         option.follow(self.learners[option.name], explore)
+      if self.residual is not None:
+        option.corrected_by(self.residual, index)
 
   def observe(self, transition):
     super().observe(transition)
     for index, low_level in transition.low_level:
       learner = self.learners.get(self.options[index].name)
       if learner is not None:
-        self._pending.append((learner, low_level))
+        self._pending.append((learner, low_level, self.finetune.critic_warmup))
+      if self.residual is not None:
+        self._pending.append((self.residual.learner,
+                              self.residual.transition(index, low_level),
+                              self.residual.critic_warmup))
 
   def update(self):
     metrics = super().update()
-    for learner, low_level in self._pending:
+    for learner, low_level, critic_warmup in self._pending:
       learner.observe(low_level)
-      learner.update(train_actor=learner.updates >= self.finetune.critic_warmup)
+      learner.update(train_actor=learner.updates >= critic_warmup)
     self._pending = []
     return metrics
 
@@ -97,6 +113,8 @@ class MetaController(DQN):
     if self.learners:
       state['options'] = {name: learner.state_dict(include_replay)
                           for name, learner in self.learners.items()}
+    if self.residual is not None:
+      state['residual'] = self.residual.learner.state_dict(include_replay)
     return state
 
   def load_state_dict(self, state):
@@ -104,6 +122,13 @@ class MetaController(DQN):
     if sorted(saved) != sorted(self.learners):
       raise ValueError(f'checkpoint holds fine-tuned options {sorted(saved)}: this '
                        f'meta-controller fine-tunes {sorted(self.learners)}')
-    super().load_state_dict({k: v for k, v in state.items() if k != 'options'})
+    if 'residual' in state and self.residual is None:
+      raise ValueError('checkpoint holds a residual learner: this meta-controller has none')
+    if 'residual' not in state and self.residual is not None:
+      raise ValueError('checkpoint has no residual learner: this meta-controller has one')
+    super().load_state_dict({k: v for k, v in state.items()
+                             if k not in ('options', 'residual')})
     for name, learner in self.learners.items():
       learner.load_state_dict(saved[name])
+    if self.residual is not None:
+      self.residual.learner.load_state_dict(state['residual'])

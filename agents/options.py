@@ -5,7 +5,9 @@ the observation mapping it was trained on (its checkpoint names the
 observation keys and shapes; the environment it now runs in may offer more,
 e.g. the obstacle distance, which the option never sees). It acts with its
 checkpoint's actor, or, once it `follow`s a learner (the meta-controller's
-fine-tuning, agents/meta.py), with that learner's actor as it trains.
+fine-tuning, agents/meta.py), with that learner's actor as it trains; once
+`corrected_by` a residual learner (agents/residual.py), its action is that
+learner's correction of its own.
 
 `OptionEnvironment` wraps a `dm_env` and a list of options into a `dm_env`
 with a `DiscreteArray(len(options))` action spec: one meta step runs the
@@ -88,6 +90,7 @@ class Option:
     self.flatten = ObservationFlattener(observation_spec, self.observation_keys)
     self.actor = _ddpg_actor(payload)
     self._explore = None          # the learner's exploring action, once following one
+    self._residual = None         # (residual learner, this option's meta action)
 
   def follow(self, learner, explore=True):
     """Acts with `learner`'s actor from now on (its weights as they train)
@@ -96,12 +99,27 @@ class Option:
     self.actor = learner.actor
     self._explore = learner.select_action if explore else None
 
+  def corrected_by(self, residual, index):
+    """Adds `residual`'s correction (it reads that this is meta action
+    `index`) to every action from now on."""
+    self._residual = (residual, index)
+
   @torch.inference_mode()
-  def act(self, observation, explore=False):
-    """The option's action; `explore` only matters once it follows a learner."""
-    if explore and self._explore is not None:
-      return self._explore(observation, explore=True)
+  def base_action(self, observation):
+    """The option's own deterministic action, before any correction."""
     return self.actor(torch.from_numpy(self.flatten(observation))).numpy()
+
+  def act(self, observation, explore=False):
+    """The option's action; `explore` only matters once it follows a
+    learner or is corrected by one."""
+    if explore and self._explore is not None:
+      action = self._explore(observation, explore=True)
+    else:
+      action = self.base_action(observation)
+    if self._residual is not None:
+      residual, index = self._residual
+      action = residual.act(observation, index, action, explore)
+    return action
 
 
 class OptionEnvironment(dm_env.Environment):

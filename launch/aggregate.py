@@ -89,7 +89,8 @@ def method_name(run_dir, spec):
   """E.g. 'dqn_meta+finetune (trained on train)': the agent, the options'
   library when it is not the report's ('dqn_meta[rough]'), then each switch
   that makes a variant: fine-tuned options (with their settings that are not
-  the defaults, '+finetune(lr=0.0003)'), interruptible options, TD3's switches
+  the defaults, '+finetune(lr=0.0003)'), a residual learner over frozen
+  options, interruptible options, TD3's switches
   on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, harvested start states."""
   config = _run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
@@ -99,6 +100,8 @@ def method_name(run_dir, spec):
     name += f'[{library}]'
   if agent.get('finetune', {}).get('enabled'):
     name += '+finetune' + _finetune_settings(agent['finetune'])
+  if agent.get('residual', {}).get('enabled'):
+    name += '+residual'
   if agent.get('interrupt_every'):
     name += f"+interrupt{agent['interrupt_every']}"
   if agent.get('twin_critics'):

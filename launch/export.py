@@ -116,10 +116,12 @@ def export(workdir, out, episodes, seed, also_on=()):
 
 def policy_only(state):
   """An agent state without its replay buffers (the meta-controller's
-  fine-tuned options' too)."""
+  fine-tuned options' and residual learner's too)."""
   state = {k: v for k, v in state.items() if k != 'replay'}
   if 'options' in state:
     state['options'] = {name: policy_only(s) for name, s in state['options'].items()}
+  if 'residual' in state:
+    state['residual'] = policy_only(state['residual'])
   return state
 
 

@@ -60,13 +60,17 @@ def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
                                  'critic_warmup': 5_000}))
   _fake_run(tmp_path / 'more', 's0', 'dqn_meta', 'train', {'train': [8]},
             dict(meta, finetune={'enabled': True, 'updates_per_step': 2, 'critic_lr': 3e-4}))
-  groups = aggregate.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more')])
+  _fake_run(tmp_path / 'corrected', 's0', 'dqn_meta', 'train', {'train': [9]},
+            dict(meta, residual={'enabled': True}))
+  groups = aggregate.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more',
+                                                     'corrected')])
   assert sorted(m for m, _ in groups) == [
       'dqn_meta (trained on train)',
       'dqn_meta+finetune (trained on train)',
       'dqn_meta+finetune(critic_lr=0.0003,updates_per_step=2) (trained on train)',
       'dqn_meta+finetune(lr=0.0003) (trained on train)',
-      'dqn_meta+interrupt5 (trained on train)']
+      'dqn_meta+interrupt5 (trained on train)',
+      'dqn_meta+residual (trained on train)']
 
 
 def _eval_csv(run_dir, rows):

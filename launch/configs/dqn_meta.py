@@ -63,7 +63,33 @@ def get_config():
       explore=True,               # the option's own exploration (parameter noise)
       updates_per_step=1,         # an option learner's updates per env step it ran
   ))
+  # A residual learner instead (agents/residual.py): one DDPG learner adds a
+  # correction of at most `scale` half action ranges to whichever option
+  # runs, learning from every low-level transition with the course's
+  # reward; the options stay frozen. It starts at zero correction.
+  learner = ddpg.get_config()
+  for key in RESIDUAL_LEARNER_OMITS:
+    del learner[key]
+  learner.update(
+      twin_critics=True, target_noise=0.2, policy_delay=2,   # TD3's switches
+      actor_lr=1e-4, critic_lr=3e-4, replay_capacity=300_000,
+      random_steps=0,             # act as the options from the first step
+      exploration='gaussian',
+      action_noise_stddev=0.2,    # of the correction's range: 0.1 half action ranges at scale 0.5
+  )
+  config.residual = ml_collections.ConfigDict(dict(
+      enabled=False,
+      scale=0.5,
+      # Updates of its fresh critic before its actor follows.
+      critic_warmup=10_000,
+      learner=learner,
+  ))
   return config
+
+
+# DDPG settings that mean nothing for the residual learner: it reads one
+# input the option layer makes, and starts from zero, not a checkpoint.
+RESIDUAL_LEARNER_OMITS = ('name', 'observation_keys', 'warm_start')
 
 
 RULES = dict(
@@ -84,6 +110,12 @@ RULES = dict(
         explore=v.BOOLEAN,
         updates_per_step=v.POSITIVE_INT,
     ),
+    residual=dict(
+        enabled=v.BOOLEAN,
+        scale=v.Rule('a number in (0, 1]', lambda x: v.UNIT_INTERVAL.accepts(x) and x > 0),
+        critic_warmup=v.NONNEGATIVE_INT,
+        learner={k: rule for k, rule in ddpg.RULES.items() if k not in RESIDUAL_LEARNER_OMITS},
+    ),
 )
 
 
@@ -95,6 +127,10 @@ def check(config, prefix='config.agent'):
         f'{prefix}.interrupt_every={config.interrupt_every}: expected 0 (off) or '
         f'1..{config.steps_per_option - 1} (below steps_per_option)')
   configs.check_batch_fits(config.finetune, f'{prefix}.finetune')
+  configs.check_batch_fits(config.residual.learner, f'{prefix}.residual.learner')
+  if config.finetune.enabled and config.residual.enabled:
+    raise v.ConfigError(f'{prefix}.finetune.enabled=True and {prefix}.residual.enabled=True: '
+                        'expected at most one (the residual corrects frozen options)')
 
 
 def experiment_overrides():
