@@ -23,6 +23,8 @@ import ml_collections
 
 from agents.ddpg import DDPG
 from agents.dqn import DQN
+from agents.observations import ObservationFlattener
+from agents.options import OPTION_LAYER_KEYS
 from agents.residual import Residual
 from launch.configs import ddpg as ddpg_config
 
@@ -75,8 +77,11 @@ too; with `config.residual.enabled`, the residual learner.
     if config.residual.enabled:
       if self.finetune.enabled:
         raise ValueError('finetune.enabled and residual.enabled: expected at most one')
-      self.residual = Residual(self.options, self.flatten, low_level_action_spec,
-                               config.residual, seed + len(self.options))
+      # It learns from low-level transitions: the meta-controller's entries
+      # less the option layer's own (it reads the running option itself).
+      low_level_keys = [k for k in self.flatten.keys if k not in OPTION_LAYER_KEYS]
+      self.residual = Residual(self.options, ObservationFlattener(observation_spec, low_level_keys),
+                               low_level_action_spec, config.residual, seed + len(self.options))
     self.attach(self.options, explore=self.finetune.explore)
     self._pending = []  # (learner, its transition, its critic warm-up) not yet learned from
 

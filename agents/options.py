@@ -48,6 +48,9 @@ from agents.networks import Actor
 from agents.observations import ObservationFlattener
 
 OPTION_AGENTS = ('ddpg',)
+# The entries the option layer adds to the observation when options are
+# interruptible (the wrapped environment's observations do not have them).
+OPTION_LAYER_KEYS = ('option/active', 'option/elapsed')
 
 
 def _ddpg_actor(payload):
@@ -192,9 +195,8 @@ class OptionEnvironment(dm_env.Environment):
     active = np.zeros(len(self._options), np.float32)
     if self._active is not None:
       active[self._active] = 1.0
-    return dict(observation, **{
-        'option/active': active,
-        'option/elapsed': np.array([self._elapsed / self._steps_per_option], np.float32)})
+    elapsed = np.array([self._elapsed / self._steps_per_option], np.float32)
+    return dict(observation, **dict(zip(OPTION_LAYER_KEYS, (active, elapsed))))
 
   def reset(self):
     self._timestep = self._env.reset()
@@ -259,8 +261,9 @@ class OptionEnvironment(dm_env.Environment):
   def observation_spec(self):
     spec = dict(self._env.observation_spec())
     if self._interrupt_every:
-      spec['option/active'] = specs.Array((len(self._options),), np.float32, 'option/active')
-      spec['option/elapsed'] = specs.Array((1,), np.float32, 'option/elapsed')
+      active, elapsed = OPTION_LAYER_KEYS
+      spec[active] = specs.Array((len(self._options),), np.float32, active)
+      spec[elapsed] = specs.Array((1,), np.float32, elapsed)
     return spec
 
   def action_spec(self):

@@ -130,6 +130,13 @@ def test_the_meta_controller_trains_the_residual_on_every_env_step(tmp_path):
       tmp_path / 'a' / 'checkpoint.pt', 1, seed=3)['returns']
 
 
+def test_the_residual_reads_low_level_observations_under_interruptible_options(tmp_path):
+  config = _residual_config(200)
+  config.agent.interrupt_every = 5
+  loop.run_experiment(config, tmp_path / 'a')
+  assert checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']['residual']['steps'] == 200
+
+
 def test_a_residual_checkpoint_and_a_frozen_one_do_not_mix(tmp_path):
   loop.run_experiment(_residual_config(300), tmp_path / 'a')
   state = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']
