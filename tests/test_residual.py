@@ -102,14 +102,21 @@ def _residual_config(steps):
   return config
 
 
-def test_the_meta_controller_trains_the_residual_on_every_env_step(tmp_path):
+@pytest.fixture(scope='module')
+def residual_run(tmp_path_factory):
+  """A finished 600-step meta-controller run with a residual learner: its workdir."""
+  workdir = tmp_path_factory.mktemp('residual') / 'a'
+  loop.run_experiment(_residual_config(600), workdir)
+  return workdir
+
+
+def test_the_meta_controller_trains_the_residual_on_every_env_step(residual_run, tmp_path):
   config = _residual_config(600)
-  loop.run_experiment(config, tmp_path / 'a')
-  state = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']
+  state = checkpoint.load(residual_run / 'checkpoint.pt')['state']
   assert 'options' not in state                    # the options stay frozen
   assert state['residual']['steps'] == 600
   assert state['residual']['updates'] == 600 - 64 + 1
-  agent, env, _ = rollouts.load_agent(tmp_path / 'a' / 'checkpoint.pt')
+  agent, env, _ = rollouts.load_agent(residual_run / 'checkpoint.pt')
   for key, value in state['residual']['actor'].items():
     assert torch.equal(agent.residual.learner.actor.state_dict()[key], value)
   # The evaluation environment's options act with the trained correction:
@@ -124,10 +131,10 @@ def test_the_meta_controller_trains_the_residual_on_every_env_step(tmp_path):
   assert returns[0] != returns[2]
   # Policy-only, it evaluates as the run's checkpoint does.
   out = tmp_path / 'hierarchy.pt'
-  card = export.export(str(tmp_path / 'a'), str(out), episodes=1, seed=3)
+  card = export.export(str(residual_run), str(out), episodes=1, seed=3)
   assert 'replay' not in checkpoint.load(out)['state']['residual']
   assert card['evaluation_returns'] == rollouts.evaluate_checkpoint(
-      tmp_path / 'a' / 'checkpoint.pt', 1, seed=3)['returns']
+      residual_run / 'checkpoint.pt', 1, seed=3)['returns']
 
 
 def test_the_residual_reads_low_level_observations_under_interruptible_options(tmp_path):
@@ -137,9 +144,8 @@ def test_the_residual_reads_low_level_observations_under_interruptible_options(t
   assert checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']['residual']['steps'] == 200
 
 
-def test_a_residual_checkpoint_and_a_frozen_one_do_not_mix(tmp_path):
-  loop.run_experiment(_residual_config(300), tmp_path / 'a')
-  state = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']
+def test_a_residual_checkpoint_and_a_frozen_one_do_not_mix(residual_run):
+  state = checkpoint.load(residual_run / 'checkpoint.pt')['state']
   config = _residual_config(300)
   config.agent.residual.enabled = False
   frozen = factory.make_agent(config, factory.make_environment(config, 0), 0)
