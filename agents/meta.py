@@ -80,19 +80,25 @@ too; with `config.residual.enabled`, the residual learner.
       # It learns from low-level transitions: the meta-controller's entries
       # less the option layer's own (it reads the running option itself).
       low_level_keys = [k for k in self.flatten.keys if k not in OPTION_LAYER_KEYS]
+      if not low_level_keys:
+        raise ValueError(f'observation_keys={self.flatten.keys}: the residual learner needs '
+                         'at least one entry of the wrapped environment')
       self.residual = Residual(self.options, ObservationFlattener(observation_spec, low_level_keys),
                                low_level_action_spec, config.residual, seed + len(self.options))
-    self.attach(self.options, explore=self.finetune.explore)
+      self.residual_explore = config.residual.explore
+    self.attach(self.options, explore=True)
     self._pending = []  # (learner, its transition, its critic warm-up) not yet learned from
 
   def attach(self, options, explore=False):
     """Makes `options` (any environment's, in meta-action order) act with
-    the fine-tuned weights; `explore` for a training environment."""
+    the fine-tuned weights or the residual's correction; `explore` for a
+    training environment (then as `finetune.explore` / `residual.explore`
+    say)."""
     for index, option in enumerate(options):
       if option.name in self.learners:
-        option.follow(self.learners[option.name], explore)
+        option.follow(self.learners[option.name], explore and self.finetune.explore)
       if self.residual is not None:
-        option.corrected_by(self.residual, index)
+        option.corrected_by(self.residual, index, explore and self.residual_explore)
 
   def observe(self, transition):
     super().observe(transition)

@@ -93,7 +93,7 @@ class Option:
     self.flatten = ObservationFlattener(observation_spec, self.observation_keys)
     self.actor = _ddpg_actor(payload)
     self._explore = None          # the learner's exploring action, once following one
-    self._residual = None         # (residual learner, this option's meta action)
+    self._residual = None         # (residual learner, this option's meta action, explore)
 
   def follow(self, learner, explore=True):
     """Acts with `learner`'s actor from now on (its weights as they train)
@@ -102,10 +102,11 @@ class Option:
     self.actor = learner.actor
     self._explore = learner.select_action if explore else None
 
-  def corrected_by(self, residual, index):
+  def corrected_by(self, residual, index, explore=True):
     """Adds `residual`'s correction (it reads that this is meta action
-    `index`) to every action from now on."""
-    self._residual = (residual, index)
+    `index`) to every action from now on; `explore`: with its exploration
+    noise where the environment explores."""
+    self._residual = (residual, index, explore)
 
   @torch.inference_mode()
   def base_action(self, observation):
@@ -120,8 +121,8 @@ class Option:
     else:
       action = self.base_action(observation)
     if self._residual is not None:
-      residual, index = self._residual
-      action = residual.act(observation, index, action, explore)
+      residual, index, residual_explores = self._residual
+      action = residual.act(observation, index, action, explore and residual_explores)
     return action
 
 
@@ -132,8 +133,8 @@ class OptionEnvironment(dm_env.Environment):
                interrupt_every=0, explore=False):
     """`environment`: a `hier_composer` environment (its task counts flips
     and gives episode metrics). `explore`: options that follow a learner
-    explore as it does (the training environment); otherwise every option
-    acts deterministically."""
+    explore as it does, and a residual learner's correction explores (the
+    training environment); otherwise every option acts deterministically."""
     if not options:
       raise ValueError('OptionEnvironment needs at least one option')
     if steps_per_option < 1:

@@ -7,9 +7,11 @@ capped by what its options can do (their crossing of blocks, docs/results.md).
 Unlike fine-tuning, which splits the course's transitions between the
 options' learners, this one learner learns from every low-level transition.
 
-It reads the meta-controller's observation, which option runs (one-hot) and
-that option's action; its actor's last layer starts at zero, so the
-hierarchy starts exactly as its frozen options do. Its transitions are
+It reads the low-level observation (the meta-controller's entries less the
+option layer's own), which option runs (one-hot) and that option's action;
+its actor's last layer starts at zero, so before it learns the hierarchy
+acts exactly as its frozen options do (in training, plus its exploration
+noise). It never acts at random: it has no random warm-up steps. Its transitions are
 rebuilt from the option layer's low-level ones: the correction is the
 action taken minus the option's action (the correction as applied, after
 clipping to the action bounds), and the next input names the same option
@@ -22,6 +24,7 @@ from dm_env import specs
 
 from agents.core import Transition
 from agents.ddpg import DDPG
+from launch.configs import ddpg as ddpg_config
 
 INPUT = 'residual/input'
 
@@ -30,8 +33,9 @@ class Residual:
   """The correction's learner and how it acts on an option's action.
 
   `options`: the training environment's options (one per meta action);
-  `flatten`: the meta-controller's observation flattener; `action_spec`:
-  the low-level action spec; `config`: the agent config's `residual`.
+  `flatten`: the flattener of the observation entries it reads;
+  `action_spec`: the low-level action spec; `config`: the agent config's
+  `residual`.
   """
 
   def __init__(self, options, flatten, action_spec, config, seed):
@@ -43,9 +47,12 @@ class Residual:
         for bound in (action_spec.minimum, action_spec.maximum))
     bound = config.scale * (self.high - self.low) / 2
     self.size = self.flatten.size + len(self.options) + int(np.prod(action_spec.shape))
+    learner = ddpg_config.get_config()
+    learner.update(config.learner)
+    learner.update(random_steps=0, random_steps_after_reset=0)
     self.learner = DDPG({INPUT: specs.Array((self.size,), np.float32, INPUT)},
                         specs.BoundedArray(action_spec.shape, np.float32, -bound, bound),
-                        config.learner, seed)
+                        learner, seed)
     with torch.no_grad():           # the correction starts at zero
       for actor in (self.learner.actor, self.learner.actor_target):
         head = actor.net[-2]

@@ -90,8 +90,10 @@ def method_name(run_dir, spec):
   library when it is not the report's ('dqn_meta[rough]'), then each switch
   that makes a variant: fine-tuned options (with their settings that are not
   the defaults, '+finetune(lr=0.0003)'), a residual learner over frozen
-  options, interruptible options, TD3's switches
+  options (likewise, '+residual(scale=0.25)'), interruptible options, TD3's switches
   on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, harvested start states."""
+  from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
+  meta_defaults = dqn_meta.get_config()
   config = _run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
   name = spec['agent']
@@ -99,9 +101,9 @@ def method_name(run_dir, spec):
   if library:
     name += f'[{library}]'
   if agent.get('finetune', {}).get('enabled'):
-    name += '+finetune' + _finetune_settings(agent['finetune'])
+    name += '+finetune' + _variant_settings(agent['finetune'], meta_defaults.finetune)
   if agent.get('residual', {}).get('enabled'):
-    name += '+residual'
+    name += '+residual' + _variant_settings(agent['residual'], meta_defaults.residual)
   if agent.get('interrupt_every'):
     name += f"+interrupt{agent['interrupt_every']}"
   if agent.get('twin_critics'):
@@ -115,14 +117,27 @@ def method_name(run_dir, spec):
   return f"{name} (trained on {spec['layout']})" if spec['layout'] else name
 
 
-def _finetune_settings(finetune):
-  """The fine-tuning settings that differ from the defaults, e.g.
-  '(lr=0.0003)' or '(updates_per_step=2)'; '' for the defaults (a setting
-  saved before it existed has its default)."""
-  from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
-  defaults = dqn_meta.get_config().finetune
-  differ = {k: finetune[k] for k in sorted(defaults) if k != 'enabled'
-            and k in finetune and finetune[k] != defaults[k]}
+def _differing(saved, defaults, prefix=''):
+  """{dotted key: saved value} where a saved setting differs from its
+  default (a setting saved before it existed has its default)."""
+  differ = {}
+  for key in sorted(defaults):
+    if key == 'enabled' or key not in saved:
+      continue
+    default, value = defaults[key], saved[key]
+    if hasattr(default, 'keys'):
+      differ.update(_differing(value, default, f'{prefix}{key}.'))
+    elif (list(value) if isinstance(value, (list, tuple)) else value) != (
+        list(default) if isinstance(default, (list, tuple)) else default):
+      differ[prefix + key] = value
+  return differ
+
+
+def _variant_settings(saved, defaults):
+  """A variant's settings (fine-tuning's, the residual's) that differ from
+  the defaults, e.g. '(lr=0.0003)', '(updates_per_step=2)' or
+  '(learner.actor_lr=0.0003)'; '' for the defaults."""
+  differ = _differing(saved, defaults)
   if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:
     differ = dict(lr=differ.pop('actor_lr'), **{k: v for k, v in differ.items()
                                                  if k != 'critic_lr'})

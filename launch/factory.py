@@ -76,7 +76,7 @@ def make_environment(config, seed, explore=False, from_start_states=False):
   """The task's environment, on its own; for an agent that uses options,
   wrapped in the option layer over options loaded from their checkpoints.
   `explore`: the training environment (options that follow a learner
-  explore). Start-state diversity is a training curriculum: every other
+  explore, and so does a residual learner's correction). Start-state diversity is a training curriculum: every other
   environment (evaluation during training, launch/evaluate.py, cards,
   sweeps) starts from the standing pose, unless `from_start_states` (the
   evaluation of a skill meant to start elsewhere, e.g. getting up from

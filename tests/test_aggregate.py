@@ -61,16 +61,20 @@ def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
   _fake_run(tmp_path / 'more', 's0', 'dqn_meta', 'train', {'train': [8]},
             dict(meta, finetune={'enabled': True, 'updates_per_step': 2, 'critic_lr': 3e-4}))
   _fake_run(tmp_path / 'corrected', 's0', 'dqn_meta', 'train', {'train': [9]},
-            dict(meta, residual={'enabled': True}))
+            dict(meta, residual={'enabled': True, 'scale': 0.5}))
+  _fake_run(tmp_path / 'smaller', 's0', 'dqn_meta', 'train', {'train': [10]},
+            dict(meta, residual={'enabled': True, 'scale': 0.25,
+                                 'learner': {'actor_lr': 3e-4, 'hidden_sizes': [256, 256]}}))
   groups = aggregate.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more',
-                                                     'corrected')])
+                                                     'corrected', 'smaller')])
   assert sorted(m for m, _ in groups) == [
       'dqn_meta (trained on train)',
       'dqn_meta+finetune (trained on train)',
       'dqn_meta+finetune(critic_lr=0.0003,updates_per_step=2) (trained on train)',
       'dqn_meta+finetune(lr=0.0003) (trained on train)',
       'dqn_meta+interrupt5 (trained on train)',
-      'dqn_meta+residual (trained on train)']
+      'dqn_meta+residual (trained on train)',
+      'dqn_meta+residual(learner.actor_lr=0.0003,scale=0.25) (trained on train)']
 
 
 def _eval_csv(run_dir, rows):

@@ -162,6 +162,13 @@ def test_bad_overrides_exit_with_one_line_and_write_nothing(tmp_path, override, 
     ('ddpg', 'task.reset_noise_scale', -1.0, 'config.task.reset_noise_scale=-1.0'),
     ('dqn_meta', 'agent.finetune.batch_size', 0, 'config.agent.finetune.batch_size=0'),
     ('dqn_meta', 'agent.steps_per_option', 0, 'config.agent.steps_per_option=0'),
+    ('dqn_meta', 'agent.residual.scale', 0.0,
+     'config.agent.residual.scale=0.0: expected a number in (0, 1]'),
+    ('dqn_meta', 'agent.residual.critic_warmup', -1,
+     'config.agent.residual.critic_warmup=-1: expected an integer >= 0'),
+    ('dqn_meta', 'agent.residual.learner.replay_capacity', 16,
+     'config.agent.residual.learner.replay_capacity=16: expected >= '
+     'config.agent.residual.learner.batch_size (256)'),
     ('dqn_meta', 'agent.interrupt_every', 10,
      'config.agent.interrupt_every=10: expected 0 (off) or 1..9'),
     ('a2c', 'agent.log_std_bounds', (1.0, -5.0), 'config.agent.log_std_bounds=(1.0, -5.0)'),
@@ -181,6 +188,8 @@ def test_validation_names_every_bad_value(tmp_path, agent, key, value, message):
 
 @pytest.mark.parametrize('override,message', [
     ('--config.agent.finetune.actor_lr=-1', 'config.agent.finetune.actor_lr=-1'),
+    ('--config.agent.residual.learner.random_steps=100',
+     'unknown config key --config.agent.residual.learner.random_steps'),
 ])
 def test_bad_nested_meta_overrides_exit_with_one_line(tmp_path, override, message):
   workdir = tmp_path / 'never'

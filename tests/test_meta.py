@@ -130,15 +130,19 @@ def test_finetuning_updates_per_step_multiplies_each_learners_updates(tmp_path):
     assert state['updates'] == 2 * max(0, state['steps'] - first + 1), name
 
 
-def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_path):
+@pytest.mark.parametrize('learner', ['finetune', 'residual'])
+def test_a_run_that_learns_low_level_resumed_after_a_kill_matches_the_uninterrupted_run(
+    tmp_path, learner):
+  """Fine-tuned options, or the residual learner: every learner's state
+  survives a kill."""
+  prefix = '--config.agent.' + ('finetune.' if learner == 'finetune' else 'residual.learner.')
   flags = ['--task=obstacles', '--agent=dqn_meta', '--config.task.time_limit=5.0',
            '--config.total_steps=600', '--config.checkpoint_every=300',
            '--config.eval_every=600', '--config.eval_episodes=1',
            '--config.agent.learning_starts=20', '--config.agent.batch_size=16',
-           '--config.agent.hidden_sizes=(32, 32)', '--config.agent.finetune.enabled=True',
-           '--config.agent.finetune.learning_starts=64',
-           '--config.agent.finetune.batch_size=32', '--config.agent.finetune.critic_warmup=40',
-           '--config.agent.finetune.replay_capacity=2000']
+           '--config.agent.hidden_sizes=(32, 32)', f'--config.agent.{learner}.enabled=True',
+           f'{prefix}learning_starts=64', f'{prefix}batch_size=32',
+           f'--config.agent.{learner}.critic_warmup=40', f'{prefix}replay_capacity=2000']
 
   def train(workdir, *extra):
     return subprocess.Popen([sys.executable, os.path.join(ROOT, 'launch', 'train.py'),
@@ -159,11 +163,14 @@ def test_finetuned_run_resumed_after_a_kill_matches_the_uninterrupted_run(tmp_pa
   split = checkpoint.load(killed / run_folder.CHECKPOINT)['state']
   for key, value in whole['q'].items():
     assert torch.equal(split['q'][key], value), key
-  for name, state in whole['options'].items():
-    assert state['steps'] == split['options'][name]['steps']
-    for part in ('actor', 'critic'):
+  learners = (whole['options'].items() if learner == 'finetune'
+              else [('residual', whole['residual'])])
+  for name, state in learners:
+    resumed = split['options'][name] if learner == 'finetune' else split['residual']
+    assert state['steps'] == resumed['steps'] and state['updates'] == resumed['updates']
+    for part in ('actor', 'critic') + (('critic2',) if 'critic2' in state else ()):
       for key, value in state[part].items():
-        assert torch.equal(split['options'][name][part][key], value), (name, part, key)
+        assert torch.equal(resumed[part][key], value), (name, part, key)
 
 
 def test_the_option_layer_only_simulates_and_the_agent_learns():

@@ -54,9 +54,6 @@ def test_the_residual_starts_at_zero_and_learns_a_correction():
   option = _Constant([0.5])   # always right: overshoots every goal left of 0.5
   env = toy_envs.PointTarget(seed=0)
   residual = _residual(env, option)
-  observation = env.reset().observation
-  # Before learning, the hierarchy acts exactly as its option, exploring or not.
-  assert residual.act(observation, 0, option.action, explore=False) == pytest.approx(0.5)
   before = _corrected_return(toy_envs.PointTarget(seed=1), residual, option)
   learner = residual.learner
   timestep = env.reset()
@@ -75,19 +72,6 @@ def test_the_residual_starts_at_zero_and_learns_a_correction():
   # moving to the goal and staying there costs a few units.
   assert before < -100, before
   assert after > -20, (before, after)
-
-
-def test_the_transition_holds_the_correction_as_applied():
-  env = toy_envs.PointTarget(seed=0)
-  option = _Constant([0.8])
-  residual = _residual(env, option)
-  observation = env.reset().observation
-  # 0.8 + 0.5 was clipped to the bound 1.0: the correction applied was 0.2.
-  low_level = Transition(observation, np.array([1.0], np.float32), -1.0, 1.0, observation, False)
-  transition = residual.transition(0, low_level)
-  assert transition.action == pytest.approx([0.2])
-  assert transition.observation['residual/input'][-1] == pytest.approx(0.8)
-  assert transition.observation['residual/input'][-2] == 1.0        # option 0 of 1
 
 
 def _residual_config(steps):
@@ -137,11 +121,65 @@ def test_the_meta_controller_trains_the_residual_on_every_env_step(residual_run,
       residual_run / 'checkpoint.pt', 1, seed=3)['returns']
 
 
-def test_the_residual_reads_low_level_observations_under_interruptible_options(tmp_path):
+@pytest.mark.parametrize('exploration', ['gaussian', 'param'])
+def test_before_learning_the_hierarchy_acts_as_its_frozen_options(exploration):
+  config = _residual_config(100)
+  config.agent.residual.learner.exploration = exploration
+  frozen = _residual_config(100)
+  frozen.agent.residual.enabled = False
+  agent = factory.make_agent(config, factory.make_environment(config, 0, explore=True), 0)
+  rewards = []
+  for setting, explore in ((config, False), (frozen, False)):
+    env = factory.make_environment(setting, 1, explore=explore)
+    if setting is config:
+      agent.attach(env.options)
+    env.reset()
+    rewards.append([env.step(step % 3).reward for step in range(6)])
+  assert rewards[0] == rewards[1]
+  # Exploring, the training environment's corrections are not zero.
+  env = factory.make_environment(config, 1, explore=True)
+  agent.attach(env.options, explore=True)
+  timestep = env.reset()
+  option = env.options[0]
+  assert not np.array_equal(option.act(timestep.observation, explore=True),
+                            option.base_action(timestep.observation))
+
+
+def test_the_option_layer_records_the_clipped_action_and_the_residual_its_correction():
+  config = _residual_config(100)
+  env = factory.make_environment(config, 0, explore=True)
+  agent = factory.make_agent(config, env, 0)
+  agent.residual.learner.action_noise.stddev = 0.0   # no exploration noise: exact values
+  with torch.no_grad():                              # a correction of +scale everywhere
+    agent.residual.learner.actor.net[-2].bias.fill_(100.0)
+  env.reset()
+  env.step(0)
+  clipped = 0
+  for index, low_level in env.last_transitions:
+    base = env.options[index].base_action(low_level.observation)
+    assert np.array_equal(low_level.action, np.clip(base + 0.5, -1.0, 1.0).astype(np.float32))
+    transition = agent.residual.transition(index, low_level)
+    np.testing.assert_allclose(transition.action, low_level.action - base, atol=1e-6)
+    assert np.all(transition.action <= 0.5 + 1e-6)
+    clipped += int(np.sum(base > 0.5))
+    inputs = transition.observation['residual/input']
+    assert inputs[-6 - len(env.options) + index] == 1.0   # which option ran
+    np.testing.assert_array_equal(inputs[-6:], base)      # and its action
+  assert clipped > 0, 'no action reached the bound: the clipping was not exercised'
+
+
+def test_the_critic_trains_alone_during_warmup_under_interruptible_options(tmp_path):
   config = _residual_config(200)
-  config.agent.interrupt_every = 5
+  config.agent.interrupt_every = 5        # the residual reads the low-level entries only
+  config.agent.residual.critic_warmup = 10_000
   loop.run_experiment(config, tmp_path / 'a')
-  assert checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']['residual']['steps'] == 200
+  state = checkpoint.load(tmp_path / 'a' / 'checkpoint.pt')['state']['residual']
+  assert state['steps'] == 200 and state['updates'] > 0
+  fresh = factory.make_agent(config, factory.make_environment(config, 0), 0).residual.learner
+  head = f'net.{len(fresh.actor.net) - 2}.'
+  heads = [v for k, v in state['actor'].items() if k.startswith(head)]
+  assert len(heads) == 2 and not any(v.any() for v in heads)      # weight and bias
+  assert any(not torch.equal(fresh.critic.state_dict()[k], v) for k, v in state['critic'].items())
 
 
 def test_a_residual_checkpoint_and_a_frozen_one_do_not_mix(residual_run):

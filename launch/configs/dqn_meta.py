@@ -73,13 +73,13 @@ def get_config():
   learner.update(
       twin_critics=True, target_noise=0.2, policy_delay=2,   # TD3's switches
       actor_lr=1e-4, critic_lr=3e-4, replay_capacity=300_000,
-      random_steps=0,             # act as the options from the first step
       exploration='gaussian',
       action_noise_stddev=0.2,    # of the correction's range: 0.1 half action ranges at scale 0.5
   )
   config.residual = ml_collections.ConfigDict(dict(
       enabled=False,
       scale=0.5,
+      explore=True,               # its exploration noise in the training environment
       # Updates of its fresh critic before its actor follows.
       critic_warmup=10_000,
       learner=learner,
@@ -88,8 +88,10 @@ def get_config():
 
 
 # DDPG settings that mean nothing for the residual learner: it reads one
-# input the option layer makes, and starts from zero, not a checkpoint.
-RESIDUAL_LEARNER_OMITS = ('name', 'observation_keys', 'warm_start')
+# input the option layer makes, starts from zero, not a checkpoint, and
+# never acts at random (its correction starts at zero, the options act).
+RESIDUAL_LEARNER_OMITS = ('name', 'observation_keys', 'warm_start', 'random_steps',
+                          'random_steps_after_reset')
 
 
 RULES = dict(
@@ -113,6 +115,7 @@ RULES = dict(
     residual=dict(
         enabled=v.BOOLEAN,
         scale=v.Rule('a number in (0, 1]', lambda x: v.UNIT_INTERVAL.accepts(x) and x > 0),
+        explore=v.BOOLEAN,
         critic_warmup=v.NONNEGATIVE_INT,
         learner={k: rule for k, rule in ddpg.RULES.items() if k not in RESIDUAL_LEARNER_OMITS},
     ),

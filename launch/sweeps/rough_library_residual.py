@@ -5,7 +5,8 @@ the frozen and the fine-tuned hierarchies of rough_library.py and
 rough_library_finetune.py. Fine-tuning splits the course's 200k
 transitions between the options' learners; the residual learner learns
 from all of them (one update per env step, as fine-tuning), with a fresh
-critic and a correction of at most half an action range."""
+critic and a correction of at most a quarter of the action range
+(`residual.scale=0.5` half ranges)."""
 
 from launch.sweeps import meta_variant
 from launch.sweeps.rough_library import EVALUATE_ON
