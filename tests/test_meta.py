@@ -143,6 +143,8 @@ def test_a_run_that_learns_low_level_resumed_after_a_kill_matches_the_uninterrup
            '--config.agent.hidden_sizes=(32, 32)', f'--config.agent.{learner}.enabled=True',
            f'{prefix}learning_starts=64', f'{prefix}batch_size=32',
            f'--config.agent.{learner}.critic_warmup=40', f'{prefix}replay_capacity=2000']
+  if learner == 'residual':
+    flags.append(f'{prefix}hidden_sizes=(32, 32)')
 
   def train(workdir, *extra):
     return subprocess.Popen([sys.executable, os.path.join(ROOT, 'launch', 'train.py'),

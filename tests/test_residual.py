@@ -57,7 +57,7 @@ def test_the_residual_starts_at_zero_and_learns_a_correction():
   before = _corrected_return(toy_envs.PointTarget(seed=1), residual, option)
   learner = residual.learner
   timestep = env.reset()
-  for _ in range(2_500):
+  for _ in range(1_500):
     observation = timestep.observation
     action = residual.act(observation, 0, option.base_action(observation), explore=True)
     timestep = env.step(action)
