@@ -1,0 +1,22 @@
+"""Longer pre-training where it pays (issue 12): the rough library with
+`run_rough` trained on to 600k env steps (checkpoints/rough/run_rough_600k.pt:
+the same run continued from its 300k checkpoint, its card has the commands),
+the options frozen and fine-tuned, 5 seeds each on the training course,
+200k env steps of the meta-controller's own; against rough_library.py's and
+rough_library_finetune.py's rows (options' pre-training: 1.16M env steps
+here, 860k there)."""
+
+from launch.sweeps import meta_variant
+from launch.sweeps.rough_library import EVALUATE_ON
+from launch.sweeps.rough_library import LIBRARY
+
+LONG_LIBRARY = tuple(p.replace('run_rough.pt', 'run_rough_600k.pt') for p in LIBRARY)
+
+
+def get_sweep():
+  sweep = meta_variant(200_000, {'option_paths': LONG_LIBRARY}, eval_every=20_000,
+                       layouts=('train',), evaluate_on=EVALUATE_ON)
+  sweep.grid['arm'] = ['frozen', 'finetune']
+  sweep.arms = {name: {'agent': 'dqn_meta', 'overrides': {'agent': {'finetune': {
+      'enabled': name == 'finetune'}}}} for name in ('frozen', 'finetune')}
+  return sweep
