@@ -85,7 +85,6 @@ too; with `config.residual.enabled`, the residual learner.
                          'at least one entry of the wrapped environment')
       self.residual = Residual(self.options, ObservationFlattener(observation_spec, low_level_keys),
                                low_level_action_spec, config.residual, seed + len(self.options))
-      self.residual_explore = config.residual.explore
     self.attach(self.options, explore=True)
     self._pending = []  # (learner, its transition, its critic warm-up) not yet learned from
 
@@ -98,7 +97,7 @@ too; with `config.residual.enabled`, the residual learner.
       if option.name in self.learners:
         option.follow(self.learners[option.name], explore and self.finetune.explore)
       if self.residual is not None:
-        option.corrected_by(self.residual, index, explore and self.residual_explore)
+        option.corrected_by(self.residual, index, explore and self.residual.explore)
 
   def observe(self, transition):
     super().observe(transition)

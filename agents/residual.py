@@ -42,6 +42,7 @@ class Residual:
     self.options = tuple(options)
     self.flatten = flatten
     self.critic_warmup = config.critic_warmup
+    self.explore = config.explore
     self.low, self.high = (
         np.broadcast_to(np.asarray(bound, np.float32), action_spec.shape).copy()
         for bound in (action_spec.minimum, action_spec.maximum))

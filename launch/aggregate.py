@@ -92,8 +92,6 @@ def method_name(run_dir, spec):
   the defaults, '+finetune(lr=0.0003)'), a residual learner over frozen
   options (likewise, '+residual(scale=0.25)'), interruptible options, TD3's switches
   on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, harvested start states."""
-  from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
-  meta_defaults = dqn_meta.get_config()
   config = _run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
   name = spec['agent']
@@ -101,9 +99,9 @@ def method_name(run_dir, spec):
   if library:
     name += f'[{library}]'
   if agent.get('finetune', {}).get('enabled'):
-    name += '+finetune' + _variant_settings(agent['finetune'], meta_defaults.finetune)
+    name += '+finetune' + _variant_settings(agent, 'finetune')
   if agent.get('residual', {}).get('enabled'):
-    name += '+residual' + _variant_settings(agent['residual'], meta_defaults.residual)
+    name += '+residual' + _variant_settings(agent, 'residual')
   if agent.get('interrupt_every'):
     name += f"+interrupt{agent['interrupt_every']}"
   if agent.get('twin_critics'):
@@ -133,11 +131,13 @@ def _differing(saved, defaults, prefix=''):
   return differ
 
 
-def _variant_settings(saved, defaults):
-  """A variant's settings (fine-tuning's, the residual's) that differ from
-  the defaults, e.g. '(lr=0.0003)', '(updates_per_step=2)' or
-  '(learner.actor_lr=0.0003)'; '' for the defaults."""
-  differ = _differing(saved, defaults)
+def _variant_settings(agent, section):
+  """The settings of the agent config's `section` (a meta-controller's
+  'finetune' or 'residual') that differ from the defaults, e.g.
+  '(lr=0.0003)', '(updates_per_step=2)' or '(learner.actor_lr=0.0003)'; ''
+  for the defaults."""
+  from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
+  differ = _differing(agent[section], dqn_meta.get_config()[section])
   if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:
     differ = dict(lr=differ.pop('actor_lr'), **{k: v for k, v in differ.items()
                                                  if k != 'critic_lr'})
