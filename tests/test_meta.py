@@ -43,7 +43,7 @@ class _Always:
 
 
 def test_the_default_config_lists_the_shipped_primitives():
-  assert SHIPPED[0].endswith(os.path.join('checkpoints', 'rough', 'run_rough.pt'))
+  assert SHIPPED[0].endswith(os.path.join('checkpoints', 'rough', 'run_rough_600k.pt'))
   for path in SHIPPED + REPORT:
     assert os.path.exists(path), f'{path} is not shipped'
     assert os.path.exists(os.path.splitext(path)[0] + '.json'), 'its card is missing'

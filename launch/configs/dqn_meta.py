@@ -17,12 +17,16 @@ from launch.configs import ddpg
 from launch.configs import dqn
 
 
-# The report's flat-ground primitives (its experiment, Table 1), and the
-# rough-ground library (docs/library.md), the default.
+# The report's flat-ground primitives (its experiment, Table 1); the
+# rough-ground library (docs/library.md: 860k env steps of pre-training in
+# all); the same with `run_rough` trained on to 600k env steps (1.16M in all;
+# docs/library.md, "Longer pre-training"), the default: its frozen
+# meta-controller returned the most on the course (docs/results.md).
 REPORT_LIBRARY = ('checkpoints/report/run.pt', 'checkpoints/report/jump_high.pt',
                   'checkpoints/report/jump_far.pt')
 ROUGH_LIBRARY = ('checkpoints/rough/run_rough.pt', 'checkpoints/rough/jump_far_rough.pt',
                  'checkpoints/rough/run_td3.pt')
+ROUGH_600K_LIBRARY = ('checkpoints/rough/run_rough_600k.pt',) + ROUGH_LIBRARY[1:]
 
 
 def get_config():
@@ -40,7 +44,7 @@ def get_config():
   ))
   # One option per checkpoint, named by its file name; meta action i runs
   # option i.
-  config.option_paths = ROUGH_LIBRARY
+  config.option_paths = ROUGH_600K_LIBRARY
   config.steps_per_option = 10
   config.option_discount = 1.0      # sum the low-level rewards within an option
   # k > 0: the meta-controller may interrupt the running option every k

@@ -3,7 +3,7 @@
 import ml_collections
 
 from launch.configs.dqn_meta import REPORT_LIBRARY
-from launch.configs.dqn_meta import ROUGH_LIBRARY
+from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
 
 # The flat baseline trained on the block course, exported (policy-only, with
 # its card): the transfer arm of the adaptation benchmark starts from it.
@@ -56,15 +56,16 @@ def adaptation(terrain, total_steps=200_000, eval_every=10_000):
   training layout, evaluated during training every `eval_every` env steps
   (the learning curves) and at the end with 100 episodes on it, on shifted
   layouts and on the fixed layouts of two other layout seeds. The arms: the
-  meta-controller over the rough library and over the report's, frozen and
-  fine-tuned; DDPG from scratch; the course baseline fine-tuned on the
-  terrain (it reads the course's observations only)."""
+  meta-controller over the default library (the rough library with
+  `run_rough_600k`) and over the report's, frozen and fine-tuned; DDPG from
+  scratch; the course baseline fine-tuned on the terrain (it reads the
+  course's observations only)."""
   meta = lambda library, finetune: {'agent': 'dqn_meta', 'overrides': {'agent': {
       'option_paths': library, 'finetune': {'enabled': finetune}}}}
   arms = {
-      'meta_rough': meta(ROUGH_LIBRARY, False),
+      'meta_rough': meta(ROUGH_600K_LIBRARY, False),
       'meta_report': meta(REPORT_LIBRARY, False),
-      'meta_rough_finetune': meta(ROUGH_LIBRARY, True),
+      'meta_rough_finetune': meta(ROUGH_600K_LIBRARY, True),
       'meta_report_finetune': meta(REPORT_LIBRARY, True),
       'ddpg': {'agent': 'ddpg'},
       'ddpg_transfer': {'agent': 'ddpg', 'overrides': {'agent': {

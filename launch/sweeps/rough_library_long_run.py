@@ -6,15 +6,13 @@ the options frozen and fine-tuned, 5 seeds each on the training course,
 rough_library_finetune.py's rows (options' pre-training: 1.16M env steps
 here, 860k there)."""
 
+from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
 from launch.sweeps import meta_variant
 from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
-
-LONG_LIBRARY = tuple(p.replace('run_rough.pt', 'run_rough_600k.pt') for p in LIBRARY)
 
 
 def get_sweep():
-  sweep = meta_variant(200_000, {'option_paths': LONG_LIBRARY}, eval_every=20_000,
+  sweep = meta_variant(200_000, {'option_paths': ROUGH_600K_LIBRARY}, eval_every=20_000,
                        layouts=('train',), evaluate_on=EVALUATE_ON)
   sweep.grid['arm'] = ['frozen', 'finetune']
   sweep.arms = {name: {'agent': 'dqn_meta', 'overrides': {'agent': {'finetune': {
