@@ -1,30 +1,22 @@
-"""The baseline at the hierarchy's total env steps: Table 1's DDPG (the
-same settings) on the fixed training course for 1.06M env steps, the rough
-library's 860k of pre-training plus the meta-controller's 200k, 3 seeds;
-evaluated like the library sweeps. Its learning curves also give its return
-at every budget in between (eval.csv, every 10k env steps, as Table 1's).
-Same settings as Table 1's runs but the total, so a Table 1 run with its
-checkpoint (e.g. table1.py's `agent=ddpg-seed=0-layout=train`, copied to
-`<dir>/seed=0`) trains on from its 300k env steps to the same run."""
+"""The baseline at the hierarchy's total env steps (issue 12, pre-training
+counted): baseline_td3.py's runs on the fixed training course (DDPG with
+TD3's switches, the stronger flat learner here) for 1.36M env steps, the
+default library's 1.16M of pre-training plus the meta-controller's 200k,
+3 seeds; evaluated like the library sweeps. Its learning curves (eval.csv,
+every 10k env steps) also give its return at the 860k + 200k of the library
+before it, and at every budget in between. Same settings as
+baseline_td3.py's runs but the total, so one of them (its folder copied to
+`<dir>/seed=<n>` without result.json and the eval_*.json files) trains on
+from its 300k env steps to the same run."""
 
-import ml_collections
+from launch.sweeps import baseline_td3
 
-from launch.sweeps.rough_library import EVALUATE_ON
-
-HIERARCHY_TOTAL_ENV_STEPS = 860_000 + 200_000
+HIERARCHY_TOTAL_ENV_STEPS = 1_160_000 + 200_000
 
 
 def get_sweep():
-  return ml_collections.ConfigDict(dict(
-      agent='ddpg',
-      task='obstacles',
-      grid={'seed': [0, 1, 2]},
-      overrides={
-          'total_steps': HIERARCHY_TOTAL_ENV_STEPS, 'eval_every': 10_000,
-          'checkpoint_every': 10_000, 'matmul_precision': 'highest',
-          'task': {'layout': 'train'},
-      },
-      evaluate_on=EVALUATE_ON,
-      evaluate_episodes=100,
-      cpus=1,
-  ))
+  sweep = baseline_td3.get_sweep()
+  sweep.grid = {'seed': [0, 1, 2]}
+  sweep.overrides.total_steps = HIERARCHY_TOTAL_ENV_STEPS
+  sweep.overrides.task = {'layout': 'train'}
+  return sweep
