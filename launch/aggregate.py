@@ -40,7 +40,8 @@ from launch import stats
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
                'episodes.csv')
-LIBRARIES = {'': REPORT_LIBRARY, 'rough': ROUGH_LIBRARY, 'rough_600k': ROUGH_600K_LIBRARY}  # '': named by the agent alone
+# '': named by the agent alone.
+LIBRARIES = {'': REPORT_LIBRARY, 'rough': ROUGH_LIBRARY, 'rough_600k': ROUGH_600K_LIBRARY}
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
            'upside_down_mean')
 # The terrains' names of the block course's metrics (a block is one kind of
