@@ -28,3 +28,10 @@ class Transition(typing.NamedTuple):
   next_observation: dict
   last: bool
   low_level: tuple = ()
+
+
+def action_bounds(action_spec):
+  """(low, high) float32 arrays of the action's shape: a spec may give its
+  bounds as scalars."""
+  return tuple(np.broadcast_to(np.asarray(bound, np.float32), action_spec.shape).copy()
+               for bound in (action_spec.minimum, action_spec.maximum))

@@ -19,6 +19,7 @@ from torch.nn import functional as F
 
 from agents import checkpoint
 from agents import noise
+from agents.core import action_bounds
 from agents.networks import Actor
 from agents.networks import Critic
 from agents.networks import make_adam
@@ -39,10 +40,7 @@ class DDPG:
                        f'{list(EXPLORATION)}')
     self.config = config
     self.flatten = ObservationFlattener(observation_spec, observation_keys)
-    # Bounds of the action's shape (a spec may give them as scalars).
-    self.action_low, self.action_high = (
-        np.broadcast_to(np.asarray(bound, np.float32), action_spec.shape).copy()
-        for bound in (action_spec.minimum, action_spec.maximum))
+    self.action_low, self.action_high = action_bounds(action_spec)
     action_size = int(np.prod(action_spec.shape))
     obs_size = self.flatten.size
     self.rng = np.random.RandomState(seed)

@@ -23,6 +23,7 @@ import torch
 from dm_env import specs
 
 from agents.core import Transition
+from agents.core import action_bounds
 from agents.ddpg import DDPG
 from launch.configs import ddpg as ddpg_config
 
@@ -43,9 +44,7 @@ class Residual:
     self.flatten = flatten
     self.critic_warmup = config.critic_warmup
     self.explore = config.explore
-    self.low, self.high = (
-        np.broadcast_to(np.asarray(bound, np.float32), action_spec.shape).copy()
-        for bound in (action_spec.minimum, action_spec.maximum))
+    self.low, self.high = action_bounds(action_spec)
     bound = config.scale * (self.high - self.low) / 2
     self.size = self.flatten.size + len(self.options) + int(np.prod(action_spec.shape))
     learner = ddpg_config.get_config()
