@@ -483,21 +483,17 @@ def curves(groups, out):
   import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
   from launch import plot  # pylint: disable=g-import-not-at-top
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
-  for method, run_dirs in sorted(_runs_by_method(groups).items()):
+  methods = _runs_by_method(groups)
+  for index, (method, run_dirs) in enumerate(sorted(methods.items())):
     grid, values = plot.seed_curves(run_dirs)
-    mean = values.mean(0)
     band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
                      for i in range(values.shape[1])])
-    ax.plot(grid, mean, label=f'{method} ({len(run_dirs)} seeds)')
-    ax.fill_between(grid, band[:, 0], band[:, 1], alpha=0.25)
+    plot.add_curve(ax, index, grid, values.mean(0), band.T, f'{method} ({len(run_dirs)} seeds)')
   ax.set_xlabel('environment steps (the meta-controller\'s low-level steps; '
                 'primitives\' pre-training not included)', fontsize=7)
   ax.set_ylabel('evaluation return')
   ax.grid(alpha=0.3)
-  ax.legend(fontsize=7)
-  fig.tight_layout()
-  fig.savefig(out)
-  plt.close(fig)
+  plot.finish(fig, ax, len(methods), out, fontsize=7)
 
 
 def archive(sweep_dir, out_dir):

@@ -46,23 +46,45 @@ def group_curve(run_dirs, train=False, points=100):
   return grid, values.mean(0), values.min(0), values.max(0)
 
 
+# More groups than this: the legend goes beside the axes, not over the curves.
+LEGEND_INSIDE_AT_MOST = 4
+
+
+def add_curve(ax, index, grid, mean, band, label):
+  """Group `index`'s mean and, if `band` is (low, high), its band in the
+  same colour (left to itself the band would take the next colour of the
+  cycle). Past the colour cycle's 10 colours the lines are dashed, then
+  dotted, so no two groups look alike."""
+  line, = ax.plot(grid, mean, label=label, linestyle=('-', '--', ':')[index // 10 % 3])
+  if band is not None:
+    ax.fill_between(grid, band[0], band[1], alpha=0.25, color=line.get_color())
+
+
+def finish(fig, ax, count, out, fontsize=None):
+  """Legend (beside the axes for more than LEGEND_INSIDE_AT_MOST groups),
+  layout, save, close."""
+  fig.tight_layout()   # before the legend, so an outside one widens the picture
+  if count > LEGEND_INSIDE_AT_MOST:
+    ax.legend(loc='upper left', bbox_to_anchor=(1.02, 1.0), fontsize=fontsize or 'small')
+  else:
+    ax.legend(fontsize=fontsize)
+  os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+  fig.savefig(out, bbox_inches='tight')
+  plt.close(fig)
+
+
 def plot(groups, out, train=False, title=None):
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
-  for label, run_dirs in groups.items():
+  for index, (label, run_dirs) in enumerate(groups.items()):
     grid, mean, low, high = group_curve(run_dirs, train)
-    ax.plot(grid, mean, label=f'{label} ({len(run_dirs)} seeds)')
-    if len(run_dirs) > 1:
-      ax.fill_between(grid, low, high, alpha=0.25)
+    add_curve(ax, index, grid, mean, (low, high) if len(run_dirs) > 1 else None,
+              f'{label} ({len(run_dirs)} seeds)')
   ax.set_xlabel('environment steps')
   ax.set_ylabel('training episode return' if train else 'evaluation return')
   if title:
     ax.set_title(title)
   ax.grid(alpha=0.3)
-  ax.legend()
-  fig.tight_layout()
-  os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-  fig.savefig(out)
-  plt.close(fig)
+  finish(fig, ax, len(groups), out)
 
 
 def main():

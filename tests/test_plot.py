@@ -37,3 +37,24 @@ def test_plot_writes_a_png(tiny_ddpg_run, tmp_path):
 def test_missing_eval_csv_is_named(tmp_path):
   with pytest.raises(ValueError, match='eval.csv: no such file'):
     plot.read_curve(tmp_path)
+
+
+def test_bands_take_their_lines_colour_and_many_groups_put_the_legend_beside(tmp_path):
+  import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
+  fig, ax = plt.subplots()
+  for index in range(12):
+    plot.add_curve(ax, index, [0, 1], [index, index], ([index - 1] * 2, [index + 1] * 2),
+                   f'g{index}')
+  for line, band in zip(ax.lines, ax.collections):
+    np.testing.assert_allclose(band.get_facecolor()[0][:3],
+                               plt.matplotlib.colors.to_rgb(line.get_color()))
+  assert [l.get_linestyle() for l in ax.lines[9:11]] == ['-', '--']  # past the 10 colours
+  plt.close(fig)
+  for count in (2, 6):
+    groups = {}
+    for g in range(count):
+      _fake_run(tmp_path / f'{count}_{g}', [0, 10], [g, g + 1])
+      groups[f'group {g}'] = [tmp_path / f'{count}_{g}']
+    plot.plot(groups, str(tmp_path / f'{count}.png'))
+  inside, beside = (Image.open(tmp_path / f'{c}.png').size[0] for c in (2, 6))
+  assert beside > inside + 100   # the legend widened the picture instead of hiding curves
