@@ -42,10 +42,10 @@ def test_missing_eval_csv_is_named(tmp_path):
 def test_bands_take_their_lines_colour_and_many_groups_put_the_legend_beside(tmp_path):
   import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
   fig, ax = plt.subplots()
-  for index in range(12):
-    plot.add_curve(ax, index, [0, 1], [index, index], ([index - 1] * 2, [index + 1] * 2),
-                   f'g{index}')
-  for line, band in zip(ax.lines, ax.collections):
+  for index in range(12):   # the first group has one seed: no band
+    band = ([index - 1] * 2, [index + 1] * 2) if index else None
+    plot.add_curve(ax, index, [0, 1], [index, index], band, f'g{index}')
+  for line, band in zip(ax.lines[1:], ax.collections):
     np.testing.assert_allclose(band.get_facecolor()[0][:3],
                                plt.matplotlib.colors.to_rgb(line.get_color()))
   assert [l.get_linestyle() for l in ax.lines[9:11]] == ['-', '--']  # past the 10 colours
