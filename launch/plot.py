@@ -53,9 +53,11 @@ LEGEND_INSIDE_AT_MOST = 4
 def add_curve(ax, index, grid, mean, band, label):
   """Group `index`'s mean and, if `band` is (low, high), its band in the
   same colour (left to itself the band would take the next colour of the
-  cycle). Past the colour cycle's 10 colours the lines are dashed, then
-  dotted, so no two groups look alike."""
-  line, = ax.plot(grid, mean, label=label, linestyle=('-', '--', ':')[index // 10 % 3])
+  cycle). Past the colour cycle's length the lines are dashed, then dotted,
+  so no two groups look alike."""
+  colours = len(plt.rcParams['axes.prop_cycle'])
+  line, = ax.plot(grid, mean, label=label,
+                  linestyle=('-', '--', ':')[index // colours % 3])
   if band is not None:
     ax.fill_between(grid, band[0], band[1], alpha=0.25, color=line.get_color())
 
