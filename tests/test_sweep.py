@@ -114,24 +114,30 @@ def test_rerun_command_runs_that_run_alone():
 @pytest.mark.parametrize('terrain', ['hurdles', 'gaps', 'stairs', 'rough'])
 def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain, monkeypatch):
   spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', f'adapt_{terrain}.py'))
-  transfer = sweep.expand(spec)[ADAPTATION_ARMS.index('ddpg_transfer') * 5][1]
+  transfer = sweep.expand(spec)[ADAPTATION_ARMS.index('td3_transfer') * 5][1]
   if not os.path.exists(factory.resolve_path(COURSE_BASELINE)):  # not exported yet
     with pytest.raises(ValueError, match=f'config.agent.warm_start={COURSE_BASELINE}: no such'):
       sweep.build_config(spec, transfer)
     monkeypatch.setattr(factory, 'resolve_path', lambda path: os.path.join(
         ROOT, 'checkpoints', 'rough', 'run_rough.pt') if path == COURSE_BASELINE else path)
   configs = {name: sweep.build_config(spec, a) for name, a in sweep.expand(spec)}
-  assert len(configs) == 30 and all(c.task.name == terrain and c.task.layout == 'train'
-                                     and c.total_steps == 200_000 for c in configs.values())
+  extra = 5 if terrain == 'hurdles' else 0  # plain DDPG's runs made before TD3's arms
+  assert len(configs) == 30 + extra and all(
+      c.task.name == terrain and c.task.layout == 'train' and c.total_steps == 200_000
+      for c in configs.values())
   finetune = configs['arm=meta_rough_finetune-seed=3']
   assert finetune.agent.name == 'dqn_meta' and finetune.agent.finetune.enabled
   assert finetune.seed == 3
   assert not configs['arm=meta_report-seed=0'].agent.finetune.enabled
   assert 'report' in configs['arm=meta_report-seed=0'].agent.option_paths[0]
-  scratch, transfer = configs['arm=ddpg-seed=0'].agent, configs['arm=ddpg_transfer-seed=0'].agent
+  scratch, transfer = configs['arm=td3-seed=0'].agent, configs['arm=td3_transfer-seed=0'].agent
   assert scratch.warm_start == '' and scratch.observation_keys is None
   assert transfer.warm_start and 'obstacle_distance' in transfer.observation_keys
   assert 'terrain_ahead' not in transfer.observation_keys
+  for agent in (scratch, transfer):
+    assert agent.twin_critics and agent.target_noise == 0.2 and agent.policy_delay == 2
+  if extra:
+    assert not configs['arm=ddpg-seed=0'].agent.twin_critics
 
 
 def test_a_grid_arm_the_sweep_lacks_is_named(tmp_path):

@@ -5,11 +5,16 @@ import ml_collections
 from launch.configs.dqn_meta import REPORT_LIBRARY
 from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
 
+# TD3's three switches on the DDPG agent (clipped double-Q, target policy
+# smoothing, delayed actor updates): the strongest flat learner here on the
+# block course (launch/sweeps/baseline_td3.py), so the from-scratch and
+# transfer arms use it.
+TD3_SWITCHES = {'twin_critics': True, 'target_noise': 0.2, 'policy_delay': 2}
 # The flat baseline trained on the block course, exported (policy-only, with
 # its card): the transfer arm of the adaptation benchmark starts from it.
-COURSE_BASELINE = 'checkpoints/baseline/ddpg_course.pt'
-ADAPTATION_ARMS = ('meta_rough', 'meta_report', 'meta_rough_finetune', 'ddpg',
-                   'ddpg_transfer', 'meta_report_finetune')
+COURSE_BASELINE = 'checkpoints/baseline/td3_course.pt'
+ADAPTATION_ARMS = ('meta_rough', 'meta_report', 'meta_rough_finetune', 'td3',
+                   'td3_transfer', 'meta_report_finetune')
 
 
 def meta_variant(total_steps, agent_overrides, eval_every, layouts=('train',),
@@ -50,16 +55,17 @@ def _course_observation_keys():
   return tuple(hier_composer.load('obstacles').observation_spec())
 
 
-def adaptation(terrain, total_steps=200_000, eval_every=10_000):
+def adaptation(terrain, total_steps=200_000, eval_every=10_000, extra_arms=()):
   """The adaptation benchmark on one terrain (docs/terrains.md): each arm of
   ADAPTATION_ARMS, 5 seeds of `total_steps` env steps on the terrain's fixed
   training layout, evaluated during training every `eval_every` env steps
   (the learning curves) and at the end with 100 episodes on it, on shifted
   layouts and on the fixed layouts of two other layout seeds. The arms: the
   meta-controller over the default library (the rough library with
-  `run_rough_600k`) and over the report's, frozen and fine-tuned; DDPG from
-  scratch; the course baseline fine-tuned on the terrain (it reads the
-  course's observations only)."""
+  `run_rough_600k`) and over the report's, frozen and fine-tuned; DDPG with
+  TD3's switches from scratch; the course's TD3 baseline fine-tuned on the
+  terrain (it reads the course's observations only). `extra_arms` adds
+  arms after these: 'ddpg', plain DDPG from scratch."""
   meta = lambda library, finetune: {'agent': 'dqn_meta', 'overrides': {'agent': {
       'option_paths': library, 'finetune': {'enabled': finetune}}}}
   arms = {
@@ -67,15 +73,16 @@ def adaptation(terrain, total_steps=200_000, eval_every=10_000):
       'meta_report': meta(REPORT_LIBRARY, False),
       'meta_rough_finetune': meta(ROUGH_600K_LIBRARY, True),
       'meta_report_finetune': meta(REPORT_LIBRARY, True),
+      'td3': {'agent': 'ddpg', 'overrides': {'agent': dict(TD3_SWITCHES)}},
+      'td3_transfer': {'agent': 'ddpg', 'overrides': {'agent': dict(
+          TD3_SWITCHES, warm_start=COURSE_BASELINE,
+          observation_keys=_course_observation_keys())}},
       'ddpg': {'agent': 'ddpg'},
-      'ddpg_transfer': {'agent': 'ddpg', 'overrides': {'agent': {
-          'warm_start': COURSE_BASELINE,
-          'observation_keys': _course_observation_keys()}}},
   }
   return ml_collections.ConfigDict(dict(
       agent='ddpg',
       task=terrain,
-      grid={'arm': list(ADAPTATION_ARMS), 'seed': [0, 1, 2, 3, 4]},
+      grid={'arm': list(ADAPTATION_ARMS) + list(extra_arms), 'seed': [0, 1, 2, 3, 4]},
       overrides={'total_steps': total_steps, 'eval_every': eval_every,
                  'checkpoint_every': 20_000, 'eval_episodes': 5,
                  'task': {'layout': 'train'}},

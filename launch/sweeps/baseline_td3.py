@@ -7,6 +7,7 @@ compared with. fp32 matmuls, as the Table 1 runs."""
 
 import ml_collections
 
+from launch.sweeps import TD3_SWITCHES
 from launch.sweeps.rough_library import EVALUATE_ON
 
 
@@ -18,7 +19,7 @@ def get_sweep():
       overrides={
           'total_steps': 300_000, 'eval_every': 10_000, 'checkpoint_every': 10_000,
           'matmul_precision': 'highest',
-          'agent': {'twin_critics': True, 'target_noise': 0.2, 'policy_delay': 2},
+          'agent': dict(TD3_SWITCHES),
       },
       evaluate_on=EVALUATE_ON,
       evaluate_episodes=100,
