@@ -1,0 +1,18 @@
+"""Flip-aware meta training over the default library (issue 12's flips
+target): rough_library_long_run.py's fine-tuned arm, with a fall (lying on
+the back) ending the training episode at a cost of 100, as
+rough_library_flip_aware.py did for the library before it. 5 seeds on the
+training course; the final evaluations run the report's task, without the
+termination, so their returns compare with every other row."""
+
+from launch.sweeps import rough_library_flip_aware
+from launch.sweeps import rough_library_long_run
+
+
+def get_sweep():
+  sweep = rough_library_long_run.get_sweep()
+  sweep.grid['arm'] = ['finetune']
+  flip_aware = rough_library_flip_aware.get_sweep()
+  sweep.overrides.task.update(flip_aware.overrides.task)
+  sweep.evaluate_overrides = flip_aware.evaluate_overrides
+  return sweep
