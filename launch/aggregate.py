@@ -261,13 +261,27 @@ def flips_table(groups):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
-def read_curves(run_dirs):
+def read_curves(run_dirs, count_pretraining=False):
   """Each run's (steps, returns) of its evaluations during training
-  (eval.csv), read once per table; empty arrays for a run without any."""
+  (eval.csv), read once per table; empty arrays for a run without any.
+  `count_pretraining`: each run's steps start after its options' (or warm
+  start's) pre-training env steps, so runs compare at equal total env
+  steps."""
   from launch import plot  # pylint: disable=g-import-not-at-top
   empty = (np.zeros(0), np.zeros(0))
-  return {d: plot.read_curve(d) if os.path.exists(os.path.join(d, 'eval.csv')) else empty
-          for d in run_dirs}
+  curves = {d: plot.read_curve(d) if os.path.exists(os.path.join(d, 'eval.csv')) else empty
+            for d in run_dirs}
+  if not count_pretraining:
+    return curves
+  shifted = {}
+  for run_dir, (steps, returns) in curves.items():
+    pretraining = pretraining_env_steps(run_dir)
+    if pretraining is None:
+      raise ValueError(f'{run_dir}: its pre-training env steps are unknown (a card '
+                       '<checkpoint>.json of its options or warm start is missing); '
+                       'counting pre-training needs them')
+    shifted[run_dir] = (steps + pretraining, returns)
+  return shifted
 
 
 def env_steps_to_reach(curve, threshold):
@@ -323,14 +337,15 @@ def _runs_by_method(groups):
   return {method: sorted(run_dirs) for method, run_dirs in by_method.items()}
 
 
-def steps_table(groups, thresholds):
+def steps_table(groups, thresholds, count_pretraining=False):
   """Sample cost: per method and return threshold, the median over the runs
-  that reach it of the env steps they took, and how many reach it."""
+  that reach it of the env steps they took (with `count_pretraining`, their
+  pre-training's too), and how many reach it."""
   header = ' | '.join(f'return >= {t:g}' for t in thresholds)
   lines = [f'| method | runs | pre-training env steps | {header} |',
            '|---|---|---|' + '---|' * len(thresholds)]
   for method, run_dirs in sorted(_runs_by_method(groups).items()):
-    curves = read_curves(run_dirs)
+    curves = read_curves(run_dirs, count_pretraining)
     cells = [_steps_to_reach_cell(curves, t) for t in thresholds]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')
@@ -371,14 +386,15 @@ def _no_return_at(curves, step):
   return 'not trained that long'
 
 
-def adaptation_table(groups, at_steps, fractions):
+def adaptation_table(groups, at_steps, fractions, count_pretraining=False):
   """Adaptation speed, the terrain benchmark's table: per method, the mean
   evaluation return at each of `at_steps` env steps, and the env steps its
   runs took to reach each of `fractions` of the best method's final return
   (the best mean over runs of the last evaluation), with the options'
-  pre-training beside them."""
+  pre-training beside them (`count_pretraining`: counted in the env steps
+  too)."""
   by_method = _runs_by_method(groups)
-  curves = {m: read_curves(dirs) for m, dirs in by_method.items()}
+  curves = {m: read_curves(dirs, count_pretraining) for m, dirs in by_method.items()}
   for method_curves in curves.values():
     for run_dir, (steps, _) in method_curves.items():
       if not steps.size:
@@ -409,12 +425,13 @@ def adaptation_table(groups, at_steps, fractions):
   return '\n'.join(lines) + '\n'
 
 
-def speedup_table(groups, at_step):
+def speedup_table(groups, at_step, count_pretraining=False):
   """The adaptation benchmark's target, per pair of methods: method A's mean
   evaluation return at `at_step` env steps, the env steps method B's runs
   took to first reach it (median over the runs that do), and that as a
-  multiple of `at_step`."""
-  curves = {m: read_curves(dirs) for m, dirs in _runs_by_method(groups).items()}
+  multiple of `at_step` (`count_pretraining`: env steps with pre-training)."""
+  curves = {m: read_curves(dirs, count_pretraining)
+            for m, dirs in _runs_by_method(groups).items()}
   lines = [f'| method A | its return at {at_step:,} (its runs there) | method B | B\'s env '
            f'steps to that return | x {at_step:,} |', '|---|---|---|---|---|']
   for a in sorted(curves):
@@ -477,7 +494,7 @@ def ablation_table(groups, reference, baseline=None):
   return '\n'.join(lines) + '\n'
 
 
-def curves(groups, out):
+def curves(groups, out, count_pretraining=False):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
   import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
@@ -485,11 +502,17 @@ def curves(groups, out):
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
   methods = _runs_by_method(groups)
   for index, (method, run_dirs) in enumerate(sorted(methods.items())):
-    grid, values = plot.seed_curves(run_dirs)
+    runs = read_curves(run_dirs, count_pretraining)
+    for run_dir, (steps, _) in runs.items():
+      if not steps.size:
+        raise ValueError(f'{run_dir}: no evaluation during training (eval.csv missing or '
+                         'empty)')
+    grid, values = plot.interpolate_seeds(list(runs.values()))
     band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
                      for i in range(values.shape[1])])
     plot.add_curve(ax, index, grid, values.mean(0), band.T, f'{method} ({len(run_dirs)} seeds)')
-  ax.set_xlabel('environment steps (the meta-controller\'s low-level steps; '
+  ax.set_xlabel('environment steps, pre-training included' if count_pretraining else
+                'environment steps (the meta-controller\'s low-level steps; '
                 'primitives\' pre-training not included)', fontsize=7)
   ax.set_ylabel('evaluation return')
   ax.grid(alpha=0.3)
@@ -533,6 +556,10 @@ def main():
                       'layout against this one, e.g. "dqn_meta[rough] (trained on train)"')
   parser.add_argument('--baseline', help='with --ablation_reference: the method whose '
                       'train return the table gives multiples of')
+  parser.add_argument('--count_pretraining', action='store_true',
+                      help='count each run\'s options\' (or warm start\'s) pre-training in '
+                      'its env steps, in the env-step tables and the curves (equal total '
+                      'env steps)')
   parser.add_argument('--archive', help='also copy the runs\' small files to '
                       '<archive>/<sweep folder name>/')
   args = parser.parse_args()
@@ -545,25 +572,28 @@ def main():
       numbers[flag] = [float(t) for t in text.split(',')]
     except ValueError:
       parser.exit(2, f'error: --{flag}={text!r}: expected comma-separated numbers\n')
+  count = args.count_pretraining
   try:
     groups = collect(args.dir)
+    steps = steps_table(groups, numbers['thresholds'], count)
   except ValueError as e:
     parser.exit(2, f'error: {e}\n')
   markdown, _ = table(groups)
   markdown += ('\nEnv steps to the first evaluation during training at or '
                'above each return: median over the runs that reach it (how many do); '
-               'the pre-training steps of the options come on top.\n\n'
-               + steps_table(groups, numbers['thresholds']))
+               + ('the options\' pre-training counted in them.\n\n' if count else
+                  'the pre-training steps of the options come on top.\n\n')
+               + steps)
   if args.adaptation:
     try:
       adaptation = adaptation_table(groups, [int(s) for s in numbers['at_steps']],
-                                    numbers['fractions_of_best'])
+                                    numbers['fractions_of_best'], count)
     except ValueError as e:
       parser.exit(2, f'error: {e}\n')
     markdown += ('\nAdaptation speed (mean evaluation return during training at given '
                  'env steps; env steps to fractions of the best method\'s final return, '
                  'median over the runs that reach it):\n\n' + adaptation)
-    speedup = speedup_table(groups, args.speedup_at) if args.speedup_at else ''
+    speedup = speedup_table(groups, args.speedup_at, count) if args.speedup_at else ''
     if speedup:
       markdown += (f'\nSpeed-up: the env steps each method B took to reach the return '
                    f'method A had at {args.speedup_at:,} (first evaluation at or above '
@@ -588,7 +618,7 @@ def main():
     for sweep_dir in args.dir:
       archive(sweep_dir, args.archive)
   run_folder.write_text(f'{args.out}.md', markdown)
-  curves(groups, f'{args.out}_curves.png')
+  curves(groups, f'{args.out}_curves.png', count)
   print(markdown)
 
 

@@ -33,7 +33,12 @@ def read_curve(run_dir, train=False):
 
 def seed_curves(run_dirs, train=False, points=100):
   """Seeds interpolated onto one step grid: (grid, values of shape (seeds, points))."""
-  curves = [read_curve(d, train) for d in run_dirs]
+  return interpolate_seeds([read_curve(d, train) for d in run_dirs], points)
+
+
+def interpolate_seeds(curves, points=100):
+  """(steps, returns) curves onto one step grid, where all of them have
+  evaluations: (grid, values of shape (seeds, points))."""
   end = min(c[0][-1] for c in curves)
   start = max(c[0][0] for c in curves)
   grid = np.linspace(start, end, points)

@@ -116,6 +116,32 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
   assert aggregate.pretraining_env_steps(run) is None
 
 
+def test_counting_pretraining_moves_each_run_by_its_options_env_steps(tmp_path, monkeypatch):
+  monkeypatch.chdir(tmp_path)
+  (tmp_path / 'checkpoints').mkdir()
+  (tmp_path / 'checkpoints' / 'a.json').write_text(json.dumps({'env_steps': 100_000}))
+  meta = {'name': 'dqn_meta', 'steps_per_option': 10, 'interrupt_every': 0,
+          'finetune': {'enabled': False}, 'option_paths': ['checkpoints/a.pt']}
+  _fake_run(tmp_path / 'sweep', 'm0', 'dqn_meta', 'train', {'train': [1]}, meta)
+  _fake_run(tmp_path / 'sweep', 'd0', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+  _eval_csv(tmp_path / 'sweep' / 'm0', [(50_000, 800), (100_000, 900)])
+  _eval_csv(tmp_path / 'sweep' / 'd0', [(50_000, 100), (150_000, 850), (200_000, 1000)])
+  groups = aggregate.collect(tmp_path / 'sweep')
+  own = aggregate.adaptation_table(groups, [100_000, 200_000], [0.5])
+  total = aggregate.adaptation_table(groups, [100_000, 200_000], [0.5], count_pretraining=True)
+  # Its own steps: the meta-controller is ahead at 100k; counted with its
+  # 100k of pre-training, it starts at 150k and ends at 200k, where DDPG is ahead.
+  assert '| dqn_meta[a] (trained on train) | 1 | 100,000 | 900.0 (1/1) | not trained' in own
+  assert ('| dqn_meta[a] (trained on train) | 1 | 100,000 | first evaluation at 150,000 | '
+          '900.0 (1/1) | 150,000 (1/1) |') in total
+  assert '| ddpg (trained on train) | 1 | 0 | 475.0 (1/1) | 1000.0 (1/1) |' in total
+  assert ('| dqn_meta[a] (trained on train) | 1 | 100,000 | 150,000 (1/1) |'
+          in aggregate.steps_table(groups, [500], count_pretraining=True))
+  (tmp_path / 'checkpoints' / 'a.json').unlink()
+  with pytest.raises(ValueError, match="m0: its pre-training env steps are unknown"):
+    aggregate.steps_table(groups, [500], count_pretraining=True)
+
+
 def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
   _fake_run(tmp_path / 'old', 'd0', 'ddpg', 'train', {'train': [1]})  # no flip counts
   for name, flips, near, at_switch in (('m0', 1.0, 0.5, 0.25), ('m1', 3.0, 1.5, 0.75)):
