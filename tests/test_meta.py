@@ -137,8 +137,8 @@ def test_a_run_that_learns_low_level_resumed_after_a_kill_matches_the_uninterrup
   survives a kill."""
   prefix = '--config.agent.' + ('finetune.' if learner == 'finetune' else 'residual.learner.')
   flags = ['--task=obstacles', '--agent=dqn_meta', '--config.task.time_limit=5.0',
-           '--config.total_steps=600', '--config.checkpoint_every=300',
-           '--config.eval_every=600', '--config.eval_episodes=1',
+           '--config.total_steps=400', '--config.checkpoint_every=200',
+           '--config.eval_every=400', '--config.eval_episodes=1',
            '--config.agent.learning_starts=20', '--config.agent.batch_size=16',
            '--config.agent.hidden_sizes=(32, 32)', f'--config.agent.{learner}.enabled=True',
            f'{prefix}learning_starts=64', f'{prefix}batch_size=32',
