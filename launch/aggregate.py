@@ -284,6 +284,16 @@ def read_curves(run_dirs, count_pretraining=False):
   return shifted
 
 
+def require_evaluations(curves):
+  """`curves` (read_curves'), checked to have an evaluation each: the
+  tables and plots that read returns at given steps need one."""
+  for run_dir, (steps, _) in curves.items():
+    if not steps.size:
+      raise ValueError(f'{run_dir}: no evaluation during training yet (eval.csv missing '
+                       'or empty)')
+  return curves
+
+
 def env_steps_to_reach(curve, threshold):
   """Env steps at a curve's first evaluation with a mean return of at least
   `threshold`; None if none has."""
@@ -394,12 +404,8 @@ def adaptation_table(groups, at_steps, fractions, count_pretraining=False):
   pre-training beside them (`count_pretraining`: counted in the env steps
   too)."""
   by_method = _runs_by_method(groups)
-  curves = {m: read_curves(dirs, count_pretraining) for m, dirs in by_method.items()}
-  for method_curves in curves.values():
-    for run_dir, (steps, _) in method_curves.items():
-      if not steps.size:
-        raise ValueError(f'{run_dir}: no evaluation during training yet (eval.csv missing '
-                         'or empty)')
+  curves = {m: require_evaluations(read_curves(dirs, count_pretraining))
+            for m, dirs in by_method.items()}
   finals = {m: np.mean([returns[-1] for _, returns in cs.values()])
             for m, cs in curves.items()}
   best_method = max(finals, key=finals.get)
@@ -502,11 +508,7 @@ def curves(groups, out, count_pretraining=False):
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
   methods = _runs_by_method(groups)
   for index, (method, run_dirs) in enumerate(sorted(methods.items())):
-    runs = read_curves(run_dirs, count_pretraining)
-    for run_dir, (steps, _) in runs.items():
-      if not steps.size:
-        raise ValueError(f'{run_dir}: no evaluation during training (eval.csv missing or '
-                         'empty)')
+    runs = require_evaluations(read_curves(run_dirs, count_pretraining))
     grid, values = plot.interpolate_seeds(list(runs.values()))
     band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
                      for i in range(values.shape[1])])

@@ -10,9 +10,14 @@ from launch.sweeps.rough_library import EVALUATE_ON
 from launch.sweeps.rough_library import LIBRARY
 
 
+# Training: a fall ends the episode at this cost; evaluation: the report's task.
+FALL_ENDS_TRAINING = {'fall_ends_episode': True, 'fall_penalty': 100.0}
+REPORT_TASK_EVALUATION = {'fall_ends_episode': False, 'fall_penalty': 0.0}
+
+
 def get_sweep():
   sweep = meta_variant(200_000, {'option_paths': LIBRARY}, eval_every=20_000,
                        layouts=('train', 'random'), evaluate_on=EVALUATE_ON)
-  sweep.overrides.task = {'fall_ends_episode': True, 'fall_penalty': 100.0}
-  sweep.evaluate_overrides = {'fall_ends_episode': False, 'fall_penalty': 0.0}
+  sweep.overrides.task = dict(FALL_ENDS_TRAINING)
+  sweep.evaluate_overrides = dict(REPORT_TASK_EVALUATION)
   return sweep

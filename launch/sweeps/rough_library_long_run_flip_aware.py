@@ -12,7 +12,6 @@ from launch.sweeps import rough_library_long_run
 def get_sweep():
   sweep = rough_library_long_run.get_sweep()
   sweep.grid['arm'] = ['finetune']
-  flip_aware = rough_library_flip_aware.get_sweep()
-  sweep.overrides.task.update(flip_aware.overrides.task)
-  sweep.evaluate_overrides = flip_aware.evaluate_overrides
+  sweep.overrides.task.update(rough_library_flip_aware.FALL_ENDS_TRAINING)
+  sweep.evaluate_overrides = dict(rough_library_flip_aware.REPORT_TASK_EVALUATION)
   return sweep
