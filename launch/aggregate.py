@@ -3,8 +3,9 @@ r"""Collects a sweep's evaluations into tables and learning curves.
     python launch/aggregate.py --dir=runs/table1 --out=docs/table1
     python launch/aggregate.py --dir=runs/table1 --dir=runs/finetune --out=docs/all
 
-Writes <out>.md (per method and evaluation layout: episode mean and std as
-in the report, the interquartile mean of the runs' mean returns with a 95%
+Writes <out>.md (with --summary_baseline, first one row per method against
+the baseline trained on its own layout; then per method and evaluation
+layout: episode mean and std as in the report, the interquartile mean of the runs' mean returns with a 95%
 stratified-bootstrap confidence interval, the task's metrics, and the
 probability of improvement between methods; then per method the env steps
 its runs took to reach each of --thresholds, with the options' pre-training
@@ -500,6 +501,62 @@ def ablation_table(groups, reference, baseline=None):
   return '\n'.join(lines) + '\n'
 
 
+SUMMARY_LAYOUTS = ('train', 'shifted', 'train@1', 'train@2')
+
+
+def _trained_on(method):
+  suffix = method.rfind(' (trained on ')
+  return method[suffix:] if suffix >= 0 else ''
+
+
+def summary_table(groups, baselines):
+  """One row per method: its return on each of SUMMARY_LAYOUTS, the IQM on
+  `train` with its 95% CI, multiples of the baseline trained on the same
+  layout (one of `baselines`: a method trained on random compares with the
+  baseline trained on random) on `train` and `shifted` with the probability
+  of beating it on `train`, flips per episode and episodes ending upside
+  down on `train`."""
+  rows = {key: summarize_group(runs) for key, runs in groups.items()}
+  by_layout = {}
+  for baseline in baselines:
+    if (baseline, 'train') not in rows:
+      raise ValueError(f'summary baseline {baseline!r}: no such method evaluated on train; '
+                       f"methods: {sorted({m for m, _ in rows})}")
+    by_layout[_trained_on(baseline)] = baseline
+  lines = ['| method | runs | ' + ' | '.join(SUMMARY_LAYOUTS) + ' | IQM [95% CI], train | '
+           'baseline (trained on the same layout) | x baseline, train | x baseline, shifted | '
+           'P(> baseline), train [95% CI] | flips per episode (train) | upside down (train) |',
+           '|---' * (len(SUMMARY_LAYOUTS) + 9) + '|']
+  for method in sorted({m for m, l in rows if l == 'train'}):
+    r = rows[(method, 'train')]
+    cells = [method, str(r['runs'])]
+    for layout in SUMMARY_LAYOUTS:
+      other = rows.get((method, layout))
+      cells.append(f"{other['return_mean']:.1f} +- {other['return_std']:.1f}" if other else '')
+    cells.append(f"{r['iqm']:.1f} [{r['iqm_ci'][0]:.1f}, {r['iqm_ci'][1]:.1f}]")
+    baseline = by_layout.get(_trained_on(method))
+    if baseline is None:
+      cells += ['none', '', '', '']
+    else:
+      cells.append(baseline)
+      for layout in ('train', 'shifted'):
+        mine, theirs = rows.get((method, layout)), rows.get((baseline, layout))
+        cells.append(f"{mine['return_mean'] / theirs['return_mean']:.2f}x"
+                     if mine and theirs else '')
+      if method == baseline:
+        cells.append('')
+      else:
+        x, y = r['per_run'], rows[(baseline, 'train')]['per_run']
+        low, high = stats.probability_of_improvement_ci(x, y)
+        cells.append(f'{stats.probability_of_improvement(x, y):.2f} [{low:.2f}, {high:.2f}]')
+    runs = groups[(method, 'train')]
+    cells.append(f"{_mean(runs, 'flips_mean'):.2f}" if all('flips_mean' in run for run in runs)
+                 else '')
+    cells.append(f"{r.get('upside_down_mean', float('nan')):.2f}")
+    lines.append('| ' + ' | '.join(cells) + ' |')
+  return '\n'.join(lines) + '\n'
+
+
 def curves(groups, out, count_pretraining=False):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
@@ -558,6 +615,10 @@ def main():
                       'layout against this one, e.g. "dqn_meta[rough] (trained on train)"')
   parser.add_argument('--baseline', help='with --ablation_reference: the method whose '
                       'train return the table gives multiples of')
+  parser.add_argument('--summary_baseline', action='append',
+                      help='put the summary table first (one row per method, each against '
+                      'the baseline trained on its own layout); repeat for each training '
+                      'layout, e.g. "ddpg+td3 (trained on train)"')
   parser.add_argument('--count_pretraining', action='store_true',
                       help='count each run\'s options\' (or warm start\'s) pre-training in '
                       'its env steps, in the env-step tables and the curves (equal total '
@@ -581,6 +642,13 @@ def main():
   except ValueError as e:
     parser.exit(2, f'error: {e}\n')
   markdown, _ = table(groups)
+  if args.summary_baseline:
+    try:
+      summary = summary_table(groups, args.summary_baseline)
+    except ValueError as e:
+      parser.exit(2, f'error: {e}\n')
+    markdown = ('Summary (100 evaluation episodes per run and layout; return mean +- std '
+                'over all the runs\' episodes):\n\n' + summary + '\n' + markdown)
   markdown += ('\nEnv steps to the first evaluation during training at or '
                'above each return: median over the runs that reach it (how many do); '
                + ('the options\' pre-training counted in them.\n\n' if count else

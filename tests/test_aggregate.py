@@ -269,3 +269,26 @@ def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_pa
   # 4 s before and on features for 4 features cleared.
   assert aggregate.block_time_table(groups).splitlines()[2:] == [
       '| ddpg (trained on train) | train | 1 | 3.0 | 1.0 | 4.0 | 1.00 |']
+
+
+def test_summary_table_compares_each_method_with_the_baseline_of_its_layout(tmp_path):
+  _fake_run(tmp_path, 'b0', 'ddpg', 'train', {'train': [40, 60], 'shifted': [20, 20]})
+  _fake_run(tmp_path, 'r0', 'ddpg', 'random', {'train': [10, 10]})
+  _fake_run(tmp_path, 'm0', 'dqn_meta', 'random', {'train': [20, 20], 'train@1': [5, 5]})
+  _fake_run(tmp_path, 'm1', 'dqn_meta', 'train', {'train': [25, 25], 'shifted': [30, 30]})
+  groups = aggregate.collect(tmp_path)
+  rows = aggregate.summary_table(
+      groups, ['ddpg (trained on train)', 'ddpg (trained on random)']).splitlines()
+  assert len(rows[0].split('|')) == len(rows[1].split('|'))
+  assert rows[2:] == [
+      '| ddpg (trained on random) | 1 | 10.0 +- 0.0 |  |  |  | 10.0 [10.0, 10.0] | '
+      'ddpg (trained on random) | 1.00x |  |  |  | 0.50 |',
+      '| ddpg (trained on train) | 1 | 50.0 +- 10.0 | 20.0 +- 0.0 |  |  | 50.0 [50.0, 50.0] | '
+      'ddpg (trained on train) | 1.00x | 1.00x |  |  | 0.50 |',
+      '| dqn_meta (trained on random) | 1 | 20.0 +- 0.0 |  | 5.0 +- 0.0 |  | 20.0 [20.0, 20.0] | '
+      'ddpg (trained on random) | 2.00x |  | 1.00 [1.00, 1.00] |  | 0.50 |',
+      '| dqn_meta (trained on train) | 1 | 25.0 +- 0.0 | 30.0 +- 0.0 |  |  | 25.0 [25.0, 25.0] | '
+      'ddpg (trained on train) | 0.50x | 1.50x | 0.00 [0.00, 0.00] |  | 0.50 |']
+  assert 'none' in aggregate.summary_table(groups, ['ddpg (trained on train)'])
+  with pytest.raises(ValueError, match="summary baseline 'nope'"):
+    aggregate.summary_table(groups, ['nope'])
