@@ -5,9 +5,9 @@ r"""Collects a sweep's evaluations into tables and learning curves.
 
 Writes <out>.md (with --summary_baseline, first one row per method against
 the baseline trained on its own layout; then per method and evaluation
-layout: episode mean and std as in the report, the interquartile mean of the runs' mean returns with a 95%
-stratified-bootstrap confidence interval, the task's metrics, and the
-probability of improvement between methods; then per method the env steps
+layout: episode mean and std as in the report, the interquartile mean of
+the runs' mean returns with a 95% stratified-bootstrap confidence interval,
+the task's metrics, and the probability of improvement between methods; then per method the env steps
 its runs took to reach each of --thresholds, with the options' pre-training
 steps beside them; with --adaptation, the terrain benchmark's table (return
 at --at_steps, env steps to --fractions_of_best of the best method's final
@@ -459,6 +459,11 @@ def speedup_table(groups, at_step, count_pretraining=False):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
+def _trained_on(method):
+  suffix = method.rfind(' (trained on ')
+  return method[suffix:] if suffix >= 0 else ''
+
+
 def ablation_table(groups, reference, baseline=None):
   """Each method trained on the reference's layout against the `reference`
   method: its return on `train` and `shifted` (and, with `baseline`, as a
@@ -471,8 +476,7 @@ def ablation_table(groups, reference, baseline=None):
                      f"methods: {sorted({m for m, _ in rows})}")
   if baseline is not None and (baseline, 'train') not in rows:
     raise ValueError(f'baseline {baseline!r}: no such method evaluated on train')
-  suffix = reference.rfind(' (trained on ')
-  trained_on = reference[suffix:] if suffix >= 0 else ''  # '': every method
+  trained_on = _trained_on(reference)  # '': every method
   ref = rows[(reference, 'train')]
   lines = ['| method | runs | train | x baseline | shifted | flips per episode | upside down | '
            'cleared (blocks or features) | change in train return | '
@@ -502,11 +506,6 @@ def ablation_table(groups, reference, baseline=None):
 
 
 SUMMARY_LAYOUTS = ('train', 'shifted', 'train@1', 'train@2')
-
-
-def _trained_on(method):
-  suffix = method.rfind(' (trained on ')
-  return method[suffix:] if suffix >= 0 else ''
 
 
 def summary_table(groups, baselines):
