@@ -1,0 +1,128 @@
+r"""Copies generated tables into the hand-written docs, so they never drift.
+
+`launch/aggregate.py` writes its tables to files of their own
+(docs/rough_library.md, docs/issue12_summary.md, ...); docs/results.md and
+docs/terrains.md quote some of them beside their prose. Each quoted block
+follows a marker naming its source:
+
+    <!-- generated: docs/rough_library.md, table 3 -->
+    | method | ... |            (the source's 3rd table, replaced as a whole)
+
+    <!-- generated: docs/rough_library.md, line "Best final return:" -->
+    Best final return: ...     (the source's first line with that prefix)
+
+    python docs/splice_tables.py docs/results.md docs/terrains.md          # rewrite
+    python docs/splice_tables.py --check docs/results.md docs/terrains.md  # exit 1 if stale
+
+Paths in markers are relative to the repository root. A marker whose
+source, table or line does not exist is an error; the file is then left as
+it was (each file is written atomically, only when every marker resolved).
+"""
+
+import argparse
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MARKER = re.compile(r'^<!-- generated: (?P<source>\S+), '
+                    r'(?:table (?P<table>\d+)|line "(?P<prefix>[^"]+)") -->$')
+
+
+class SpliceError(ValueError):
+  """A marker that names a missing source, table or line."""
+
+
+def tables(lines):
+  """The markdown tables of `lines`: lists of consecutive lines starting with '|'."""
+  found, current = [], []
+  for line in lines + ['']:
+    if line.startswith('|'):
+      current.append(line)
+    elif current:
+      found.append(current)
+      current = []
+  return found
+
+
+def _quoted_block(source_lines, match, where):
+  """The lines a marker quotes, read from its source."""
+  if match['table'] is not None:
+    number = int(match['table'])
+    source_tables = tables(source_lines)
+    if not 1 <= number <= len(source_tables):
+      raise SpliceError(f'{where}: {match["source"]} has {len(source_tables)} tables, '
+                        f'not a table {number}')
+    return source_tables[number - 1]
+  for line in source_lines:
+    if line.startswith(match['prefix']):
+      return [line]
+  raise SpliceError(f'{where}: {match["source"]} has no line starting with {match["prefix"]!r}')
+
+
+def splice(text, read_source):
+  """`text` with the block after each marker replaced by its source's.
+
+  `read_source(path)` returns a source's text. The replaced block is the
+  marker's next table (for `table N`) or next line (for `line "..."`).
+  """
+  lines = text.split('\n')
+  out, i = [], 0
+  while i < len(lines):
+    line = lines[i]
+    out.append(line)
+    i += 1
+    match = MARKER.match(line)
+    if not match:
+      continue
+    where = f'line {i}'
+    try:
+      source_text = read_source(match['source'])
+    except FileNotFoundError:
+      raise SpliceError(f'{where}: marker source {match["source"]}: no such file') from None
+    out.extend(_quoted_block(source_text.split('\n'), match, where))
+    if match['table'] is not None:
+      while i < len(lines) and lines[i].startswith('|'):
+        i += 1
+    elif i < len(lines) and lines[i].strip():
+      i += 1
+  return '\n'.join(out)
+
+
+def _read_from_root(path):
+  with open(os.path.join(ROOT, path), encoding='utf-8') as f:
+    return f.read()
+
+
+def main(argv=None):
+  parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+  parser.add_argument('--check', action='store_true',
+                      help='only report the files whose quoted blocks are stale')
+  parser.add_argument('files', nargs='+')
+  args = parser.parse_args(argv)
+  new_texts, stale = {}, []
+  for path in args.files:
+    with open(path, encoding='utf-8') as f:
+      text = f.read()
+    try:
+      new_texts[path] = splice(text, _read_from_root)
+    except SpliceError as e:
+      sys.exit(f'{path}: {e}')
+    if new_texts[path] != text:
+      stale.append(path)
+  if args.check:
+    for path in stale:
+      print(f'{path}: quoted tables differ from their sources; '
+            f'run python docs/splice_tables.py {path}')
+    return 1 if stale else 0
+  for path in stale:
+    tmp = path + '.tmp'
+    with open(tmp, 'w', encoding='utf-8') as f:
+      f.write(new_texts[path])
+    os.replace(tmp, path)
+    print(f'{path}: updated')
+  return 0
+
+
+if __name__ == '__main__':
+  sys.exit(main())

@@ -1,0 +1,65 @@
+"""The docs quote generated tables through docs/splice_tables.py markers."""
+
+import importlib.util
+import os
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+_SPEC = importlib.util.spec_from_file_location(
+    'splice_tables', os.path.join(ROOT, 'docs', 'splice_tables.py'))
+splice_tables = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(splice_tables)
+
+SOURCE = '''# Generated
+
+| a | b |
+|---|---|
+| 1 | 2 |
+
+Best final return: 7.0 (x).
+
+| c |
+|---|
+| 3 |
+| 4 |
+'''
+
+
+def _read(path):
+  if path != 'gen.md':
+    raise FileNotFoundError(path)
+  return SOURCE
+
+
+def test_splice_replaces_each_marked_block_and_nothing_else():
+  text = ('prose\n'
+          '<!-- generated: gen.md, table 2 -->\n| c |\n|---|\n| old |\n\nmore prose\n'
+          '<!-- generated: gen.md, line "Best final return:" -->\nBest final return: 1.0 (y).\n'
+          '| untouched |\n')
+  assert splice_tables.splice(text, _read) == (
+      'prose\n'
+      '<!-- generated: gen.md, table 2 -->\n| c |\n|---|\n| 3 |\n| 4 |\n\nmore prose\n'
+      '<!-- generated: gen.md, line "Best final return:" -->\nBest final return: 7.0 (x).\n'
+      '| untouched |\n')
+
+
+def test_splice_fills_a_marker_with_nothing_under_it():
+  text = '<!-- generated: gen.md, table 1 -->\n\nafter\n'
+  assert splice_tables.splice(text, _read) == (
+      '<!-- generated: gen.md, table 1 -->\n| a | b |\n|---|---|\n| 1 | 2 |\n\nafter\n')
+
+
+@pytest.mark.parametrize('marker, message', [
+    ('<!-- generated: gen.md, table 3 -->', 'gen.md has 2 tables, not a table 3'),
+    ('<!-- generated: other.md, table 1 -->', 'other.md: no such file'),
+    ('<!-- generated: gen.md, line "Worst:" -->', "no line starting with 'Worst:'"),
+])
+def test_splice_names_a_bad_marker(marker, message):
+  with pytest.raises(splice_tables.SpliceError, match=message):
+    splice_tables.splice(f'x\n{marker}\n', _read)
+
+
+def test_the_docs_quote_their_sources_as_they_are():
+  docs = [os.path.join(ROOT, 'docs', name) for name in ('results.md', 'terrains.md')]
+  assert splice_tables.main(['--check'] + docs) == 0
