@@ -508,13 +508,22 @@ def ablation_table(groups, reference, baseline=None):
 SUMMARY_LAYOUTS = ('train', 'shifted', 'train@1', 'train@2')
 
 
+def _per_run_flips(runs):
+  """Each run's flips per episode, or None where a run did not count them."""
+  if not all('flips_mean' in run for run in runs):
+    return None
+  return [run['flips_mean'] for run in runs]
+
+
 def summary_table(groups, baselines):
   """One row per method: its return on each of SUMMARY_LAYOUTS, the IQM on
   `train` with its 95% CI, multiples of the baseline trained on the same
   layout (one of `baselines`: a method trained on random compares with the
   baseline trained on random) on `train` and `shifted` with the probability
-  of beating it on `train`, flips per episode and episodes ending upside
-  down on `train`."""
+  of beating it on `train`, flips per episode on `train` (the mean over
+  runs with its 95% bootstrap CI, and the probability that a run flips less
+  often than one of the baseline's: the flips target is a comparison of
+  few-seed means) and episodes ending upside down on `train`."""
   rows = {key: summarize_group(runs) for key, runs in groups.items()}
   by_layout = {}
   for baseline in baselines:
@@ -524,8 +533,9 @@ def summary_table(groups, baselines):
     by_layout[_trained_on(baseline)] = baseline
   lines = ['| method | runs | ' + ' | '.join(SUMMARY_LAYOUTS) + ' | IQM [95% CI], train | '
            'baseline (trained on the same layout) | x baseline, train | x baseline, shifted | '
-           'P(> baseline), train [95% CI] | flips per episode (train) | upside down (train) |',
-           '|---' * (len(SUMMARY_LAYOUTS) + 9) + '|']
+           'P(> baseline), train [95% CI] | flips per episode (train) [95% CI] | '
+           'P(fewer flips than baseline) [95% CI] | upside down (train) |',
+           '|---' * (len(SUMMARY_LAYOUTS) + 10) + '|']
   for method in sorted({m for m, l in rows if l == 'train'}):
     r = rows[(method, 'train')]
     cells = [method, str(r['runs'])]
@@ -534,6 +544,7 @@ def summary_table(groups, baselines):
       cells.append(f"{other['return_mean']:.1f} +- {other['return_std']:.1f}" if other else '')
     cells.append(f"{r['iqm']:.1f} [{r['iqm_ci'][0]:.1f}, {r['iqm_ci'][1]:.1f}]")
     baseline = by_layout.get(_trained_on(method))
+    flips = _per_run_flips(groups[(method, 'train')])
     if baseline is None:
       cells += ['none', '', '', '']
     else:
@@ -548,9 +559,19 @@ def summary_table(groups, baselines):
         x, y = r['per_run'], rows[(baseline, 'train')]['per_run']
         low, high = stats.probability_of_improvement_ci(x, y)
         cells.append(f'{stats.probability_of_improvement(x, y):.2f} [{low:.2f}, {high:.2f}]')
-    runs = groups[(method, 'train')]
-    cells.append(f"{_mean(runs, 'flips_mean'):.2f}" if all('flips_mean' in run for run in runs)
-                 else '')
+    if flips is None:
+      cells.append('')
+    else:
+      low, high = stats.stratified_bootstrap_ci(flips, np.mean)
+      cells.append(f'{np.mean(flips):.2f} [{low:.2f}, {high:.2f}]')
+    baseline_flips = (_per_run_flips(groups[(baseline, 'train')])
+                      if baseline is not None and baseline != method else None)
+    if flips is None or baseline_flips is None:
+      cells.append('')
+    else:
+      low, high = stats.probability_of_improvement_ci(baseline_flips, flips)
+      cells.append(f'{stats.probability_of_improvement(baseline_flips, flips):.2f} '
+                   f'[{low:.2f}, {high:.2f}]')
     cells.append(f"{r.get('upside_down_mean', float('nan')):.2f}")
     lines.append('| ' + ' | '.join(cells) + ' |')
   return '\n'.join(lines) + '\n'

@@ -282,13 +282,26 @@ def test_summary_table_compares_each_method_with_the_baseline_of_its_layout(tmp_
   assert len(rows[0].split('|')) == len(rows[1].split('|'))
   assert rows[2:] == [
       '| ddpg (trained on random) | 1 | 10.0 +- 0.0 |  |  |  | 10.0 [10.0, 10.0] | '
-      'ddpg (trained on random) | 1.00x |  |  |  | 0.50 |',
+      'ddpg (trained on random) | 1.00x |  |  |  |  | 0.50 |',
       '| ddpg (trained on train) | 1 | 50.0 +- 10.0 | 20.0 +- 0.0 |  |  | 50.0 [50.0, 50.0] | '
-      'ddpg (trained on train) | 1.00x | 1.00x |  |  | 0.50 |',
+      'ddpg (trained on train) | 1.00x | 1.00x |  |  |  | 0.50 |',
       '| dqn_meta (trained on random) | 1 | 20.0 +- 0.0 |  | 5.0 +- 0.0 |  | 20.0 [20.0, 20.0] | '
-      'ddpg (trained on random) | 2.00x |  | 1.00 [1.00, 1.00] |  | 0.50 |',
+      'ddpg (trained on random) | 2.00x |  | 1.00 [1.00, 1.00] |  |  | 0.50 |',
       '| dqn_meta (trained on train) | 1 | 25.0 +- 0.0 | 30.0 +- 0.0 |  |  | 25.0 [25.0, 25.0] | '
-      'ddpg (trained on train) | 0.50x | 1.50x | 0.00 [0.00, 0.00] |  | 0.50 |']
+      'ddpg (trained on train) | 0.50x | 1.50x | 0.00 [0.00, 0.00] |  |  | 0.50 |']
   assert 'none' in aggregate.summary_table(groups, ['ddpg (trained on train)'])
   with pytest.raises(ValueError, match="summary baseline 'nope'"):
     aggregate.summary_table(groups, ['nope'])
+
+
+def test_summary_table_gives_flips_with_an_interval_and_against_the_baseline(tmp_path):
+  for name, agent, flips in (('b0', 'ddpg', 0.2), ('b1', 'ddpg', 0.4),
+                             ('m0', 'dqn_meta', 0.1), ('m1', 'dqn_meta', 0.3)):
+    _fake_run(tmp_path, name, agent, 'train', {'train': [1, 1]})
+    path = tmp_path / name / 'eval_train.json'
+    path.write_text(json.dumps(dict(json.loads(path.read_text()), flips_mean=flips)))
+  rows = aggregate.summary_table(aggregate.collect(tmp_path), ['ddpg (trained on train)'])
+  baseline_row, meta_row = rows.splitlines()[2:]
+  assert baseline_row.endswith('| 0.30 [0.20, 0.40] |  | 0.50 |')
+  # Of the 4 (baseline, meta) pairs, the meta run flips less in 3: 0.1 < 0.2, 0.4 and 0.3 < 0.4.
+  assert '| 0.20 [0.10, 0.30] | 0.75 [' in meta_row
