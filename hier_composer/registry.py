@@ -34,11 +34,13 @@ _COMMON = dict(
     physics_timestep=0.01,
     reset_noise_scale=0.1,      # Gym's start-state jitter
     # Robust training, off by default (tasks/locomotion.py): random pushes
-    # on the torso, and episodes that end when the cheetah lies on its back.
+    # on the torso, episodes that end when the cheetah lies on its back, and
+    # a cost per flip.
     push_probability=0.0,
     push_force=0.0,             # newtons, the largest push along x and z
     fall_ends_episode=False,
     fall_penalty=0.0,           # the reward of the step that ends in a fall
+    flip_penalty=0.0,           # subtracted from the reward of each step that flips
     # Start-state diversity, off by default (hier_composer/start_states.py):
     # an .npz of harvested states (launch/harvest_states.py), and the
     # probability that an episode starts from one of them.
@@ -184,6 +186,7 @@ _COMMON_RULES = dict(
     push_force=v.NONNEGATIVE,
     fall_ends_episode=v.BOOLEAN,
     fall_penalty=v.NONNEGATIVE,
+    flip_penalty=v.NONNEGATIVE,
     start_states=v.STRING,
     start_state_probability=v.UNIT_INTERVAL,
     reward_weights={name: v.FINITE for name in _COMMON['reward_weights']},
@@ -388,6 +391,7 @@ def load(task_name, **kwargs):
       push_force=settings['push_force'],
       fall_ends_episode=settings['fall_ends_episode'],
       fall_penalty=settings['fall_penalty'],
+      flip_penalty=settings['flip_penalty'],
       start_state_probability=settings['start_state_probability'])
   walker = Cheetah()
   if settings['start_states']:

@@ -94,7 +94,7 @@ def method_name(run_dir, spec):
   that makes a variant: fine-tuned options (with their settings that are not
   the defaults, '+finetune(lr=0.0003)'), a residual learner over frozen
   options (likewise, '+residual(scale=0.25)'), interruptible options, TD3's switches
-  on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, harvested start states."""
+  on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, a cost per flip, harvested start states."""
   config = _run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
   name = spec['agent']
@@ -113,6 +113,8 @@ def method_name(run_dir, spec):
     name += '+transfer'
   if task.get('fall_ends_episode'):
     name += '+fall_ends'
+  if task.get('flip_penalty'):
+    name += f"+flip_cost({task['flip_penalty']:g})"
   if task.get('start_state_probability'):
     name += '+start_states'
   return f"{name} (trained on {spec['layout']})" if spec['layout'] else name

@@ -175,17 +175,20 @@ def test_a_library_other_than_the_reports_names_its_method(tmp_path):
             dict(meta, option_paths=['checkpoints/report/run.pt']))
   _fake_run(tmp_path / 'fall', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta,
             task={'fall_ends_episode': True})
+  _fake_run(tmp_path / 'flip', 's0', 'dqn_meta', 'train', {'train': [1, 2]}, meta,
+            task={'flip_penalty': 100.0})
   _fake_run(tmp_path / 'td3', 's0', 'ddpg', 'train', {'train': [1, 2]},
             {'name': 'ddpg', 'twin_critics': True})
   _fake_run(tmp_path / 'long', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
             dict(meta, option_paths=list(ROUGH_600K_LIBRARY)))
   groups = aggregate.collect([tmp_path / d for d in ('new', 'old', 'swapped', 'subset', 'fall',
-                                                     'td3', 'long')])
+                                                     'flip', 'td3', 'long')])
   assert sorted(m for m, _ in groups) == [
       'ddpg+td3 (trained on train)',
       'dqn_meta (trained on train)',
       'dqn_meta[rough] (trained on train)',
       'dqn_meta[rough]+fall_ends (trained on train)',
+      'dqn_meta[rough]+flip_cost(100) (trained on train)',
       'dqn_meta[rough_600k] (trained on train)',
       'dqn_meta[run] (trained on train)',
       'dqn_meta[run_rough_ss,jump_far_rough,run_td3] (trained on train)']

@@ -97,6 +97,17 @@ def test_the_default_librarys_flip_aware_sweep_fine_tunes_with_falls_ending_trai
   assert dict(spec.evaluate_overrides) == {'fall_ends_episode': False, 'fall_penalty': 0.0}
 
 
+def test_the_flip_cost_sweep_fine_tunes_with_the_cost_in_training_only():
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps',
+                                       'rough_library_long_run_flip_cost.py'))
+  configs = [sweep.build_config(spec, a) for _, a in sweep.expand(spec)]
+  assert [c.seed for c in configs] == [0, 1, 2, 3, 4]
+  assert all(c.agent.finetune.enabled and c.task.flip_penalty == 100.0
+             and not c.task.fall_ends_episode and c.task.layout == 'train'
+             and 'run_rough_600k' in c.agent.option_paths[0] for c in configs)
+  assert dict(spec.evaluate_overrides) == {'flip_penalty': 0.0}
+
+
 @pytest.mark.parametrize('entry', ['sideways', 'train@x', 'train@'])
 def test_a_bad_evaluation_layout_is_named(entry):
   with pytest.raises(ValueError, match=f"evaluate_on entry '{entry}'"):

@@ -290,6 +290,23 @@ def test_a_fall_ends_the_episode_only_when_asked():
       assert timestep.discount == 1.0 and not env.episode_metrics()['fell']
 
 
+def test_a_flip_costs_reward_only_when_asked_and_the_episode_goes_on():
+  rewards = {}
+  for penalty in (0.0, 7.0):
+    env = hier_composer.load('run', random_state=0, flip_penalty=penalty)
+    env.reset()
+    upright = env.step(np.zeros(6))
+    env.physics.data.qpos[1:3] = 0.5, np.pi     # turned onto its back
+    env.physics.forward()
+    flipped = env.step(np.zeros(6))
+    still_down = env.step(np.zeros(6))           # no new flip: no new cost
+    assert env.episode_metrics()['flips'] == 1
+    assert not flipped.last() and flipped.discount == 1.0
+    rewards[penalty] = [t.reward for t in (upright, flipped, still_down)]
+  assert rewards[7.0][0] == rewards[0.0][0] and rewards[7.0][2] == rewards[0.0][2]
+  assert rewards[7.0][1] == pytest.approx(rewards[0.0][1] - 7.0)
+
+
 def test_pushes_are_seeded_and_change_the_motion():
   def torso_path(**settings):
     env = hier_composer.load('run', random_state=3, **settings)

@@ -16,13 +16,16 @@ by it). The report's weightings leave c6 at 0.
 `run` is the special case c1=1, c5=0.1: Gym's HalfCheetah reward. The
 forward speed is not capped.
 
-Two settings make a task harder to learn and its skills sturdier, both off
-by default (the report's tasks): random pushes (with probability
+Three settings make a task harder to learn and its skills sturdier, all
+off by default (the report's tasks): random pushes (with probability
 `push_probability` a control step gets a force of up to `push_force` N on
 the torso, forward/backward and up/down, as Lee et al. 2019 push their
-primitives), and `fall_ends_episode`: lying on its back ends the episode
+primitives); `fall_ends_episode`: lying on its back ends the episode
 (discount 0) with reward -`fall_penalty` for that step (bisk's
-termination).
+termination); and `flip_penalty`: each flip (a turn from upright to upside
+down, as the `flips` metric counts them) costs that much reward on the step
+it happens, and the episode goes on, so a policy trained with it still sees
+the states after a flip and can learn to get back up.
 
 Start-state diversity (hier_composer/start_states.py), also off by default:
 with probability `start_state_probability` an episode begins from one of
@@ -71,8 +74,8 @@ class Locomotion(composer.Task):
   def __init__(self, walker, arena, reward_weights=RewardWeights(),
                physics_timestep=0.01, control_timestep=0.05,
                reset_noise_scale=0.1, push_probability=0.0, push_force=0.0,
-               fall_ends_episode=False, fall_penalty=0.0, start_states=None,
-               start_state_probability=0.0):
+               fall_ends_episode=False, fall_penalty=0.0, flip_penalty=0.0,
+               start_states=None, start_state_probability=0.0):
     self._walker = walker
     self._start_states = start_states
     self._start_state_probability = float(start_state_probability)
@@ -80,6 +83,7 @@ class Locomotion(composer.Task):
     self._push_force = float(push_force)
     self._fall_ends_episode = bool(fall_ends_episode)
     self._fall_penalty = float(fall_penalty)
+    self._flip_penalty = float(flip_penalty)
     self._fallen = False
     self._arena = arena
     self._arena.attach(self._walker)
@@ -151,8 +155,9 @@ class Locomotion(composer.Task):
     gait = self._gait
     gait['steps'] += 1
     upside_down = bool(self._walker.is_upside_down(physics))
+    flipped = upside_down and not self._upside_down
     gait['upright'] += not upside_down
-    gait['flips'] += upside_down and not self._upside_down
+    gait['flips'] += flipped
     self._upside_down = upside_down
     gait['airborne'] += physics.data.ncon == 0  # touching nothing at all
     gait['peak_height'] = max(gait['peak_height'],
@@ -160,6 +165,8 @@ class Locomotion(composer.Task):
     self._reward = 0.0
     for weight, term in self._weighted_terms:
       self._reward += weight * term(physics)
+    if flipped:
+      self._reward -= self._flip_penalty
     if self._fall_ends_episode and self._walker.has_fallen(physics):
       self._fallen = True
       self._reward = -self._fall_penalty
