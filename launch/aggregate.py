@@ -30,6 +30,7 @@ import glob
 import json
 import os
 import shutil
+import sys
 
 import numpy as np
 
@@ -150,16 +151,41 @@ def _variant_settings(agent, section):
                         for k, v in differ.items()) + ')' if differ else ''
 
 
-def collect(sweep_dirs):
-  """{(method, eval layout): [run summaries]} from sweep folders."""
-  if isinstance(sweep_dirs, (str, os.PathLike)):
-    sweep_dirs = [sweep_dirs]
-  groups = collections.defaultdict(list)
-  spec_paths = sorted(p for d in sweep_dirs for p in glob.glob(os.path.join(d, '*', 'run.json')))
-  for spec_path in spec_paths:
+def unfinished(run_dir, spec):
+  """What a sweep run still lacks: its result.json and the final evaluations
+  its sweep asked for (run.json's `evaluate_on`). Runs whose run.json
+  predates that list are taken as they are."""
+  if 'evaluate_on' not in spec:
+    return []
+  needed = [run_folder.RESULT] + [f'eval_{layout}.json' for layout in spec['evaluate_on']]
+  return [name for name in needed if not os.path.exists(os.path.join(run_dir, name))]
+
+
+def _finished_runs(sweep_dir):
+  """(run folder, run.json) of each finished run of a sweep folder; the
+  others are named on stderr, so a table never mixes a run's finished and
+  missing evaluations."""
+  found = []
+  for spec_path in sorted(glob.glob(os.path.join(sweep_dir, '*', 'run.json'))):
     run_dir = os.path.dirname(spec_path)
     with open(spec_path) as f:
       spec = json.load(f)
+    missing = unfinished(run_dir, spec)
+    if missing:
+      print(f'{run_dir}: left out, unfinished (no {", ".join(missing)})', file=sys.stderr)
+    else:
+      found.append((run_dir, spec))
+  return found
+
+
+def collect(sweep_dirs):
+  """{(method, eval layout): [run summaries]} from the finished runs of
+  sweep folders."""
+  if isinstance(sweep_dirs, (str, os.PathLike)):
+    sweep_dirs = [sweep_dirs]
+  groups = collections.defaultdict(list)
+  runs = sorted((run for d in sweep_dirs for run in _finished_runs(d)), key=lambda r: r[0])
+  for run_dir, spec in runs:
     method = method_name(run_dir, spec)
     for path in sorted(glob.glob(os.path.join(run_dir, 'eval_*.json'))):
       layout = os.path.basename(path)[len('eval_'):-len('.json')]
@@ -601,11 +627,11 @@ def curves(groups, out, count_pretraining=False):
 
 
 def archive(sweep_dir, out_dir):
-  """Copies each run's small result files (no checkpoints) for committing,
-  to <out_dir>/<sweep folder name>/<run>."""
+  """Copies each finished run's small result files (no checkpoints) for
+  committing, to <out_dir>/<sweep folder name>/<run>; runs still training
+  or evaluating are left for a later call."""
   sweep_name = os.path.basename(os.path.normpath(sweep_dir))
-  for spec_path in sorted(glob.glob(os.path.join(sweep_dir, '*', 'run.json'))):
-    run_dir = os.path.dirname(spec_path)
+  for run_dir, _ in _finished_runs(sweep_dir):
     target = os.path.join(out_dir, sweep_name, os.path.basename(run_dir))
     os.makedirs(target, exist_ok=True)
     names = list(SMALL_FILES) + [os.path.basename(p) for p in

@@ -197,7 +197,8 @@ def run_one(sweep, name, assignment, sweep_dir, command=None):
   run_folder.write_json(os.path.join(run_dir, RUN_SPEC), {
       'name': name, 'assignment': assignment, 'arm': assignment.get('arm'),
       'agent': config.agent.name,
-      'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed})
+      'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed,
+      'evaluate_on': list(sweep.evaluate_on)})
   loop.run_experiment(config, run_dir, resume=True, command=command)
   for layout in sweep.evaluate_on:
     out = os.path.join(run_dir, f'eval_{layout}.json')

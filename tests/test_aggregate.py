@@ -47,6 +47,23 @@ def test_archive_copies_the_small_files_only(tmp_path):
   assert sorted(os.listdir(tmp_path / 'docs' / 'sweep' / 'a0')) == ['eval_train.json', 'run.json']
 
 
+def test_unfinished_runs_are_left_out_of_the_tables_and_the_archive(tmp_path, capsys):
+  for name in ('done', 'evaluating', 'training'):
+    _fake_run(tmp_path / 'sweep', name, 'ddpg', 'train', {'train': [1.0, 3.0]})
+    spec = tmp_path / 'sweep' / name / 'run.json'
+    spec.write_text(json.dumps(dict(json.loads(spec.read_text()),
+                                    evaluate_on=['train', 'shifted'])))
+  for name in ('done', 'evaluating'):
+    (tmp_path / 'sweep' / name / 'result.json').write_text('{}')
+  (tmp_path / 'sweep' / 'done' / 'eval_shifted.json').write_text(json.dumps({'returns': [5.0]}))
+  groups = aggregate.collect(tmp_path / 'sweep')
+  assert [r['run'] for r in groups[('ddpg (trained on train)', 'train')]] == [
+      str(tmp_path / 'sweep' / 'done')]
+  assert 'evaluating: left out, unfinished (no eval_shifted.json)' in capsys.readouterr().err
+  aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
+  assert os.listdir(tmp_path / 'docs' / 'sweep') == ['done']
+
+
 def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
   meta = {'name': 'dqn_meta', 'steps_per_option': 10, 'interrupt_every': 0,
           'finetune': {'enabled': False}}
