@@ -14,9 +14,15 @@ follows a marker naming its source:
     python docs/splice_tables.py docs/results.md docs/terrains.md          # rewrite
     python docs/splice_tables.py --check docs/results.md docs/terrains.md  # exit 1 if stale
 
-Paths in markers are relative to the repository root. A marker whose
-source, table or line does not exist is an error; the file is then left as
-it was (each file is written atomically, only when every marker resolved).
+Paths in markers are relative to the repository root. The quoted block
+sits directly under its marker: a table marker replaces the table there
+(or inserts one), a line marker the line there when it starts with the
+prefix (or inserts one). Markers inside code fences are text. A marker
+whose source, table or line does not exist is an error, and so is a table
+whose header row would change (the source's tables were renumbered, or its
+columns changed: check the marker, then pass --new_headers); the files are
+then left as they were (each is written atomically, only once every marker
+of every file resolved).
 """
 
 import argparse
@@ -60,19 +66,24 @@ def _quoted_block(source_lines, match, where):
   raise SpliceError(f'{where}: {match["source"]} has no line starting with {match["prefix"]!r}')
 
 
-def splice(text, read_source):
-  """`text` with the block after each marker replaced by its source's.
+def splice(text, read_source, new_headers=False):
+  """`text` with the block under each marker replaced by its source's.
 
   `read_source(path)` returns a source's text. The replaced block is the
-  marker's next table (for `table N`) or next line (for `line "..."`).
+  table directly under a `table N` marker, or the line directly under a
+  `line "..."` marker if it starts with the prefix; where there is none,
+  the source's block is inserted (with a blank line before any text that
+  follows). A table's header row may change only with `new_headers`.
   """
   lines = text.split('\n')
-  out, i = [], 0
+  out, i, in_fence = [], 0, False
   while i < len(lines):
     line = lines[i]
     out.append(line)
     i += 1
-    match = MARKER.match(line)
+    if line.lstrip().startswith('```'):
+      in_fence = not in_fence
+    match = None if in_fence else MARKER.match(line)
     if not match:
       continue
     where = f'line {i}'
@@ -80,12 +91,21 @@ def splice(text, read_source):
       source_text = read_source(match['source'])
     except FileNotFoundError:
       raise SpliceError(f'{where}: marker source {match["source"]}: no such file') from None
-    out.extend(_quoted_block(source_text.split('\n'), match, where))
+    block = _quoted_block(source_text.split('\n'), match, where)
     if match['table'] is not None:
+      old = []
       while i < len(lines) and lines[i].startswith('|'):
+        old.append(lines[i])
         i += 1
-    elif i < len(lines) and lines[i].strip():
+      if old and old[0] != block[0] and not new_headers:
+        raise SpliceError(f'{where}: {match["source"]} table {match["table"]} has the header '
+                          f'{block[0]!r}, not {old[0]!r}: check the marker, then pass '
+                          '--new_headers')
+    elif i < len(lines) and lines[i].startswith(match['prefix']):
       i += 1
+    out.extend(block)
+    if match['table'] is not None and i < len(lines) and lines[i].strip():
+      out.append('')
   return '\n'.join(out)
 
 
@@ -98,6 +118,8 @@ def main(argv=None):
   parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
   parser.add_argument('--check', action='store_true',
                       help='only report the files whose quoted blocks are stale')
+  parser.add_argument('--new_headers', action='store_true',
+                      help='let quoted tables take their sources\' new header rows')
   parser.add_argument('files', nargs='+')
   args = parser.parse_args(argv)
   new_texts, stale = {}, []
@@ -105,7 +127,7 @@ def main(argv=None):
     with open(path, encoding='utf-8') as f:
       text = f.read()
     try:
-      new_texts[path] = splice(text, _read_from_root)
+      new_texts[path] = splice(text, _read_from_root, args.new_headers)
     except SpliceError as e:
       sys.exit(f'{path}: {e}')
     if new_texts[path] != text:

@@ -151,17 +151,17 @@ def _variant_settings(agent, section):
                         for k, v in differ.items()) + ')' if differ else ''
 
 
-def unfinished(run_dir, spec):
+def unfinished(run_dir, spec, require_result=False):
   """What a sweep run still lacks: its result.json and the final evaluations
-  its sweep asked for (run.json's `evaluate_on`). Runs whose run.json
-  predates that list are taken as they are."""
-  if 'evaluate_on' not in spec:
-    return []
-  needed = [run_folder.RESULT] + [f'eval_{layout}.json' for layout in spec['evaluate_on']]
+  its sweep asked for (run.json's `evaluate_on`). A run whose run.json
+  predates that list lacks nothing, or only its result.json with
+  `require_result` (folders of evaluations made by hand have none)."""
+  needed = [run_folder.RESULT] if require_result or 'evaluate_on' in spec else []
+  needed += [f'eval_{layout}.json' for layout in spec.get('evaluate_on', ())]
   return [name for name in needed if not os.path.exists(os.path.join(run_dir, name))]
 
 
-def _finished_runs(sweep_dir):
+def _finished_runs(sweep_dir, require_result=False, what='left out of the tables'):
   """(run folder, run.json) of each finished run of a sweep folder; the
   others are named on stderr, so a table never mixes a run's finished and
   missing evaluations."""
@@ -170,9 +170,9 @@ def _finished_runs(sweep_dir):
     run_dir = os.path.dirname(spec_path)
     with open(spec_path) as f:
       spec = json.load(f)
-    missing = unfinished(run_dir, spec)
+    missing = unfinished(run_dir, spec, require_result)
     if missing:
-      print(f'{run_dir}: left out, unfinished (no {", ".join(missing)})', file=sys.stderr)
+      print(f'{run_dir}: {what}, unfinished (no {", ".join(missing)})', file=sys.stderr)
     else:
       found.append((run_dir, spec))
   return found
@@ -631,7 +631,7 @@ def archive(sweep_dir, out_dir):
   committing, to <out_dir>/<sweep folder name>/<run>; runs still training
   or evaluating are left for a later call."""
   sweep_name = os.path.basename(os.path.normpath(sweep_dir))
-  for run_dir, _ in _finished_runs(sweep_dir):
+  for run_dir, _ in _finished_runs(sweep_dir, require_result=True, what='not archived'):
     target = os.path.join(out_dir, sweep_name, os.path.basename(run_dir))
     os.makedirs(target, exist_ok=True)
     names = list(SMALL_FILES) + [os.path.basename(p) for p in

@@ -43,8 +43,13 @@ def test_aggregate_matches_the_runs(tmp_path):
 def test_archive_copies_the_small_files_only(tmp_path):
   _fake_run(tmp_path / 'sweep', 'a0', 'dqn_meta', 'train', {'train': [1, 2]})
   (tmp_path / 'sweep' / 'a0' / 'checkpoint.pt').write_bytes(b'x' * 100)
+  (tmp_path / 'sweep' / 'a0' / 'result.json').write_text('{}')
+  # Written before run.json listed its evaluations, and still training.
+  _fake_run(tmp_path / 'sweep', 'a1', 'dqn_meta', 'train', {})
   aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
-  assert sorted(os.listdir(tmp_path / 'docs' / 'sweep' / 'a0')) == ['eval_train.json', 'run.json']
+  assert os.listdir(tmp_path / 'docs' / 'sweep') == ['a0']
+  assert sorted(os.listdir(tmp_path / 'docs' / 'sweep' / 'a0')) == [
+      'eval_train.json', 'result.json', 'run.json']
 
 
 def test_unfinished_runs_are_left_out_of_the_tables_and_the_archive(tmp_path, capsys):
@@ -59,7 +64,8 @@ def test_unfinished_runs_are_left_out_of_the_tables_and_the_archive(tmp_path, ca
   groups = aggregate.collect(tmp_path / 'sweep')
   assert [r['run'] for r in groups[('ddpg (trained on train)', 'train')]] == [
       str(tmp_path / 'sweep' / 'done')]
-  assert 'evaluating: left out, unfinished (no eval_shifted.json)' in capsys.readouterr().err
+  assert 'evaluating: left out of the tables, unfinished (no eval_shifted.json)' in (
+      capsys.readouterr().err)
   aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
   assert os.listdir(tmp_path / 'docs' / 'sweep') == ['done']
 

@@ -48,6 +48,25 @@ def test_splice_fills_a_marker_with_nothing_under_it():
   text = '<!-- generated: gen.md, table 1 -->\n\nafter\n'
   assert splice_tables.splice(text, _read) == (
       '<!-- generated: gen.md, table 1 -->\n| a | b |\n|---|---|\n| 1 | 2 |\n\nafter\n')
+  # Text right under a marker stays, after a blank line, and is never taken for the block.
+  text = ('<!-- generated: gen.md, table 1 -->\nprose\n'
+          '<!-- generated: gen.md, line "Best final return:" -->\nprose\n')
+  once = splice_tables.splice(text, _read)
+  assert once == (
+      '<!-- generated: gen.md, table 1 -->\n| a | b |\n|---|---|\n| 1 | 2 |\n\nprose\n'
+      '<!-- generated: gen.md, line "Best final return:" -->\nBest final return: 7.0 (x).\n'
+      'prose\n')
+  assert splice_tables.splice(once, _read) == once
+
+
+def test_splice_refuses_a_new_header_unless_asked_and_leaves_code_fences_alone():
+  text = '<!-- generated: gen.md, table 1 -->\n| x | y |\n|---|---|\n'
+  with pytest.raises(splice_tables.SpliceError, match="header '| a | b |', not '| x | y |'"):
+    splice_tables.splice(text, _read)
+  assert splice_tables.splice(text, _read, new_headers=True).startswith(
+      '<!-- generated: gen.md, table 1 -->\n| a | b |')
+  fenced = '```\n<!-- generated: gen.md, table 1 -->\n```\n'
+  assert splice_tables.splice(fenced, _read) == fenced
 
 
 @pytest.mark.parametrize('marker, message', [

@@ -84,6 +84,8 @@ def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path
   assert sorted(os.listdir(tmp_path / name)) == [
       'eval_shifted.json', 'eval_train.json', 'eval_train@1.json', 'eval_train@2.json',
       'run.json']
+  with open(tmp_path / name / 'run.json') as f:  # what aggregate needs to call it finished
+    assert json.load(f)['evaluate_on'] == ['train', 'shifted', 'train@1', 'train@2']
 
 
 def test_the_default_librarys_flip_aware_sweep_fine_tunes_with_falls_ending_training_only():

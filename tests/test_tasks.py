@@ -307,6 +307,19 @@ def test_a_flip_costs_reward_only_when_asked_and_the_episode_goes_on():
   assert rewards[7.0][1] == pytest.approx(rewards[0.0][1] - 7.0)
 
 
+@pytest.mark.parametrize('task, settings, reward_without_the_cost', [
+    ('run', dict(fall_ends_episode=True, fall_penalty=5.0), -5.0),  # the flip is a fall
+    ('hurdles', dict(reward='sparse'), 0.0),                         # nothing cleared
+])
+def test_a_flip_costs_on_top_of_what_the_step_pays_otherwise(task, settings,
+                                                             reward_without_the_cost):
+  env = hier_composer.load(task, random_state=0, flip_penalty=7.0, **settings)
+  env.reset()
+  env.physics.data.qpos[1:3] = 0.5, np.pi
+  env.physics.forward()
+  assert env.step(np.zeros(6)).reward == pytest.approx(reward_without_the_cost - 7.0)
+
+
 def test_pushes_are_seeded_and_change_the_motion():
   def torso_path(**settings):
     env = hier_composer.load('run', random_state=3, **settings)

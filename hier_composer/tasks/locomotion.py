@@ -24,8 +24,9 @@ primitives); `fall_ends_episode`: lying on its back ends the episode
 (discount 0) with reward -`fall_penalty` for that step (bisk's
 termination); and `flip_penalty`: each flip (a turn from upright to upside
 down, as the `flips` metric counts them) costs that much reward on the step
-it happens, and the episode goes on, so a policy trained with it still sees
-the states after a flip and can learn to get back up.
+it happens, on top of whatever else that step pays (a fall's penalty, a
+terrain's sparse reward), and the episode goes on, so a policy trained
+with it still sees the states after a flip and can learn to get back up.
 
 Start-state diversity (hier_composer/start_states.py), also off by default:
 with probability `start_state_probability` an episode begins from one of
@@ -84,6 +85,7 @@ class Locomotion(composer.Task):
     self._fall_ends_episode = bool(fall_ends_episode)
     self._fall_penalty = float(fall_penalty)
     self._flip_penalty = float(flip_penalty)
+    self._flipped = False
     self._fallen = False
     self._arena = arena
     self._arena.attach(self._walker)
@@ -133,7 +135,7 @@ class Locomotion(composer.Task):
     self._gait = {'steps': 0, 'upright': 0, 'airborne': 0, 'flips': 0,
                   'peak_height': float(self._walker.torso_height(physics))}
     self._upside_down = bool(self._walker.is_upside_down(physics))
-    self._fallen = False
+    self._flipped = self._fallen = False
     self._walker.push(physics, (0.0, 0.0))
 
   def torso_x(self, physics):
@@ -155,9 +157,9 @@ class Locomotion(composer.Task):
     gait = self._gait
     gait['steps'] += 1
     upside_down = bool(self._walker.is_upside_down(physics))
-    flipped = upside_down and not self._upside_down
+    self._flipped = upside_down and not self._upside_down
     gait['upright'] += not upside_down
-    gait['flips'] += flipped
+    gait['flips'] += self._flipped
     self._upside_down = upside_down
     gait['airborne'] += physics.data.ncon == 0  # touching nothing at all
     gait['peak_height'] = max(gait['peak_height'],
@@ -165,8 +167,6 @@ class Locomotion(composer.Task):
     self._reward = 0.0
     for weight, term in self._weighted_terms:
       self._reward += weight * term(physics)
-    if flipped:
-      self._reward -= self._flip_penalty
     if self._fall_ends_episode and self._walker.has_fallen(physics):
       self._fallen = True
       self._reward = -self._fall_penalty
@@ -213,7 +213,9 @@ class Locomotion(composer.Task):
     return self._gait['flips']
 
   def get_reward(self, physics):
-    return self._reward
+    # The flip cost comes last, so subclasses that set the step's reward
+    # (sparse rewards, pit penalties) keep it.
+    return self._reward - self._flip_penalty * self._flipped
 
   def episode_metrics(self, physics):
     """Per-episode figures beside the return; read at the episode's end.
