@@ -19,8 +19,9 @@ sits directly under its marker: a table marker replaces the table there
 (or inserts one), a line marker the line there when it starts with the
 prefix (or inserts one). Markers inside code fences are text. A marker
 whose source, table or line does not exist is an error, and so is a table
-whose header row would change (the source's tables were renumbered, or its
-columns changed: check the marker, then pass --new_headers); the files are
+whose header row would change other than in its numbers (the source's
+tables were renumbered, or its columns changed: check the marker, then pass
+--new_headers); the files are
 then left as they were (each is written atomically, only once every marker
 of every file resolved).
 """
@@ -37,6 +38,12 @@ MARKER = re.compile(r'^<!-- generated: (?P<source>\S+), '
 
 class SpliceError(ValueError):
   """A marker that names a missing source, table or line."""
+
+
+def _columns(header):
+  """A header row with its numbers blanked: headers may quote figures of the
+  data (e.g. '50% of best (1761)'), which change with it."""
+  return re.sub(r'\d[\d,.]*', '#', header)
 
 
 def tables(lines):
@@ -97,7 +104,7 @@ def splice(text, read_source, new_headers=False):
       while i < len(lines) and lines[i].startswith('|'):
         old.append(lines[i])
         i += 1
-      if old and old[0] != block[0] and not new_headers:
+      if old and _columns(old[0]) != _columns(block[0]) and not new_headers:
         raise SpliceError(f'{where}: {match["source"]} table {match["table"]} has the header '
                           f'{block[0]!r}, not {old[0]!r}: check the marker, then pass '
                           '--new_headers')

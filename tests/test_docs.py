@@ -65,6 +65,11 @@ def test_splice_refuses_a_new_header_unless_asked_and_leaves_code_fences_alone()
     splice_tables.splice(text, _read)
   assert splice_tables.splice(text, _read, new_headers=True).startswith(
       '<!-- generated: gen.md, table 1 -->\n| a | b |')
+  # A header's figures follow the data.
+  best = lambda value: f'| method | 50% of best ({value}) |\n|---|---|\n'
+  assert splice_tables.splice('<!-- generated: gen.md, table 1 -->\n' + best('1,761'),
+                              lambda path: best('1,777.5')) == (
+      '<!-- generated: gen.md, table 1 -->\n' + best('1,777.5'))
   fenced = '```\n<!-- generated: gen.md, table 1 -->\n```\n'
   assert splice_tables.splice(fenced, _read) == fenced
 
