@@ -156,9 +156,9 @@ def unfinished(run_dir, spec, require_result=False):
   its sweep asked for (run.json's `evaluate_on`). A run whose run.json
   predates that list lacks nothing, or only its result.json with
   `require_result` (folders of evaluations made by hand have none)."""
-  needed = [run_folder.RESULT] if require_result or 'evaluate_on' in spec else []
-  needed += [f'eval_{layout}.json' for layout in spec.get('evaluate_on', ())]
-  return [name for name in needed if not os.path.exists(os.path.join(run_dir, name))]
+  if 'evaluate_on' in spec:
+    return run_folder.missing_results(run_dir, spec['evaluate_on'])
+  return run_folder.missing_results(run_dir, ()) if require_result else []
 
 
 def _finished_runs(sweep_dir, require_result=False, what='left out of the tables'):
@@ -261,6 +261,13 @@ def block_time_table(groups):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
+def _per_run_flips(runs):
+  """Each run's flips per episode, or None where a run did not count them."""
+  if not all('flips_mean' in run for run in runs):
+    return None
+  return [run['flips_mean'] for run in runs]
+
+
 def flips_table(groups):
   """Where episodes turn upside down, per method and evaluation layout, for
   groups whose evaluations counted flips (older ones did not). A share of
@@ -271,9 +278,10 @@ def flips_table(groups):
            'option usage (share of env steps) |',
            '|---|---|---|---|---|---|']
   for (method, layout), runs in sorted(groups.items()):
-    if not all('flips_mean' in r for r in runs):
+    per_run = _per_run_flips(runs)
+    if per_run is None:
       continue
-    flips = _mean(runs, 'flips_mean')
+    flips = float(np.mean(per_run))
 
     def share(key, base):
       flips_there = f'{_mean(runs, key) / flips:.2f}' if flips else '-'
@@ -515,8 +523,8 @@ def ablation_table(groups, reference, baseline=None):
     shifted = rows.get((method, 'shifted'))
     times = (f"{r['return_mean'] / rows[(baseline, 'train')]['return_mean']:.2f}x"
              if baseline else '')
-    flips = _mean(groups[(method, 'train')], 'flips_mean') if all(
-        'flips_mean' in run for run in groups[(method, 'train')]) else float('nan')
+    flips = _per_run_flips(groups[(method, 'train')])
+    flips = float(np.mean(flips)) if flips is not None else float('nan')
     if method == reference:
       change, improvement = 'reference', ''
     else:
@@ -534,13 +542,6 @@ def ablation_table(groups, reference, baseline=None):
 
 
 SUMMARY_LAYOUTS = ('train', 'shifted', 'train@1', 'train@2')
-
-
-def _per_run_flips(runs):
-  """Each run's flips per episode, or None where a run did not count them."""
-  if not all('flips_mean' in run for run in runs):
-    return None
-  return [run['flips_mean'] for run in runs]
 
 
 def summary_table(groups, baselines):

@@ -57,6 +57,13 @@ def append_line(path, line):
   write_text(path, old + line.rstrip('\n') + '\n')
 
 
+def missing_results(workdir, evaluate_on):
+  """The files a finished sweep run has and this one lacks: result.json and
+  eval_<layout>.json for each layout of `evaluate_on`."""
+  needed = [RESULT] + [f'eval_{layout}.json' for layout in evaluate_on]
+  return [name for name in needed if not os.path.exists(os.path.join(workdir, name))]
+
+
 def existing_run_files(workdir):
   """The run files already in `workdir` (any of RUN_FILES)."""
   return [name for name in RUN_FILES if os.path.exists(os.path.join(workdir, name))]

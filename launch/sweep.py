@@ -177,8 +177,7 @@ def build_config(sweep, assignment):
 
 
 def is_finished(run_dir, sweep):
-  needed = [run_folder.RESULT] + [f'eval_{layout}.json' for layout in sweep.evaluate_on]
-  return all(os.path.exists(os.path.join(run_dir, n)) for n in needed)
+  return not run_folder.missing_results(run_dir, sweep.evaluate_on)
 
 
 def rerun_command(sweep_path, sweep_dir, name):
