@@ -8,7 +8,9 @@ targets move once every `policy_delay` critic updates).
 
 Readable top to bottom: act, store, sample, critic step, actor step, soft
 target update. Speed comes from fused Adam, one `_foreach` target update and
-no gradient work on the critic's weights during the actor step.
+no gradient work on the critic's weights during the actor step; with
+`compile_update`, from the same update compiled into one graph
+(agents/compiled_update.py).
 """
 
 import copy
@@ -18,6 +20,7 @@ import torch
 from torch.nn import functional as F
 
 from agents import checkpoint
+from agents import compiled_update
 from agents import noise
 from agents.core import action_bounds
 from agents.networks import Actor
@@ -83,6 +86,9 @@ class DDPG:
           self.actor, config.param_noise_initial_stddev,
           config.param_noise_target_stddev, config.param_noise_adaptation)
       self.param_noise.perturb(self.actor, self.generator)
+    # The same update compiled into one graph, or None: the eager one.
+    self._compiled_update = (compiled_update.CompiledUpdate(self)
+                             if config.compile_update else None)
     self.steps = 0
     self.updates = 0
     self.episode_steps = 0  # env steps of the training episode in progress
@@ -134,14 +140,35 @@ class DDPG:
 
   def _update_once(self, train_actor):
     config = self.config
-    obs, action, reward, discount, next_obs = self.replay.sample(
-        config.batch_size, self.rng)
+    batch = self.replay.sample(config.batch_size, self.rng)
+    smoothing = None
+    if config.target_noise > 0:  # target policy smoothing, in half action ranges
+      smoothing = torch.randn((config.batch_size, self._action_scale.shape[0]),
+                              generator=self.generator)
+      smoothing = (smoothing * config.target_noise).clamp_(
+          -config.target_noise_clip, config.target_noise_clip)
+    # TD3's delay: the actor and the targets follow every policy_delay-th
+    # critic update (counting this one).
+    delayed = (self.updates + 1) % config.policy_delay != 0
+    step = self._compiled_update or self._eager_update
+    critic_loss, actor_loss = step(batch, smoothing, train_actor, delayed)
+    self.updates += 1
+    losses = {'critic_loss': critic_loss.item()}
+    if actor_loss is not None:
+      losses['actor_loss'] = actor_loss.item()
+    if not np.all(np.isfinite(list(losses.values()))):
+      raise FloatingPointError(f'non-finite DDPG loss at update {self.updates}: ' + ', '.join(
+          f'{name[:-len("_loss")]} {value}' for name, value in losses.items()))
+    return losses
+
+  def _eager_update(self, batch, smoothing, train_actor, delayed):
+    """Critic step; unless `delayed`, actor step and soft target update.
+    Returns the losses as tensors (the actor's None when delayed)."""
+    config = self.config
+    obs, action, reward, discount, next_obs = batch
     with torch.no_grad():
       next_action = self.actor_target(next_obs)
-      if config.target_noise > 0:  # target policy smoothing
-        smoothing = torch.randn(next_action.shape, generator=self.generator)
-        smoothing = (smoothing * config.target_noise).clamp_(
-            -config.target_noise_clip, config.target_noise_clip)
+      if smoothing is not None:
         next_action = torch.maximum(torch.minimum(
             next_action + smoothing * self._action_scale, self._action_high),
                                     self._action_low)
@@ -155,17 +182,8 @@ class DDPG:
     self.critic_opt.zero_grad(set_to_none=True)
     critic_loss.backward()
     self.critic_opt.step()
-
-    # TD3's delay: the actor and the targets follow every policy_delay-th
-    # critic update (counting this one).
-    delayed = (self.updates + 1) % config.policy_delay != 0
     if delayed:
-      self.updates += 1
-      critic_loss = critic_loss.item()
-      if not np.isfinite(critic_loss):
-        raise FloatingPointError(
-            f'non-finite DDPG loss at update {self.updates}: critic {critic_loss}')
-      return {'critic_loss': critic_loss}
+      return critic_loss.detach(), None
 
     if train_actor:
       self.critic.requires_grad_(False)  # the actor step needs dQ/da only
@@ -177,16 +195,9 @@ class DDPG:
     else:
       with torch.no_grad():
         actor_loss = -self.critic(obs, self.actor(obs)).mean()
-
     with torch.no_grad():
       torch._foreach_lerp_(self._target, self._online, config.tau)
-    self.updates += 1
-    critic_loss, actor_loss = critic_loss.item(), actor_loss.item()
-    if not (np.isfinite(critic_loss) and np.isfinite(actor_loss)):
-      raise FloatingPointError(
-          f'non-finite DDPG loss at update {self.updates}: critic {critic_loss}, '
-          f'actor {actor_loss}')
-    return {'critic_loss': critic_loss, 'actor_loss': actor_loss}
+    return critic_loss.detach(), actor_loss.detach()
 
   # Saving -----------------------------------------------------------------
 

@@ -42,7 +42,8 @@ def option_learner(option, finetune, observation_spec, action_spec, seed):
                 batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
                 random_steps=0, random_steps_after_reset=0,
                 learning_starts=finetune.learning_starts,
-                updates_per_step=finetune.updates_per_step)
+                updates_per_step=finetune.updates_per_step,
+                compile_update=finetune.compile_update)
   learner = DDPG(observation_spec, action_spec, config, seed,
                  observation_keys=option.observation_keys)
   learner.load_networks(payload['state'], f'option {option.name!r}')

@@ -4,7 +4,8 @@ Both train on this project's `run` task (0.05 s control step) with one
 gradient update per env step, batch 256, 256x256 actor and critic, the same
 torch and thread count; repeats alternate between the two so machine noise
 hits both alike. Steps/s are measured after `--warmup` steps (the random
-phase before learning), over `--steps` learning steps.
+phase before learning) and `--untimed` learning steps (where the compiled
+update compiles), over `--steps` learning steps.
 
 stable-baselines3 is not a project dependency: `--setup` makes a virtual
 environment of its own (benchmarks/.venv-sb3) with SB3 and this project.
@@ -13,7 +14,9 @@ environment of its own (benchmarks/.venv-sb3) with SB3 and this project.
     python benchmarks/train_speed.py --repeats 3 --threads 2
 
 Ours runs in each of `--variants`, a float32 matmul precision (the
-experiment config's `matmul_precision`).
+experiment config's `matmul_precision`), with `+compiled` for the update
+compiled into one graph (`config.agent.compile_update`), e.g.
+`--variants medium medium+compiled`.
 """
 
 import argparse
@@ -32,8 +35,8 @@ _COMMON = textwrap.dedent('''
     import json, sys, time
     import numpy as np, torch
     import hier_composer
-    warmup, steps, threads = (int(a) for a in sys.argv[1:4])
-    precision = sys.argv[4]
+    warmup, untimed, steps, threads = (int(a) for a in sys.argv[1:5])
+    precision, _, compiled = sys.argv[5].partition('+')
     torch.set_num_threads(threads)
     env = hier_composer.load('run', random_state=0)
 ''')
@@ -45,11 +48,12 @@ OURS = _COMMON + textwrap.dedent('''
     torch.set_float32_matmul_precision(precision)
     config = ddpg_config.get_config()
     config.update(random_steps=warmup, learning_starts=warmup, batch_size=256,
-                  hidden_sizes=(256, 256), updates_per_step=1)
+                  hidden_sizes=(256, 256), updates_per_step=1,
+                  compile_update=compiled == 'compiled')
     agent = DDPG(env.observation_spec(), env.action_spec(), config, 0)
     ts = env.reset()
-    for i in range(warmup + steps):
-        if i == warmup:
+    for i in range(warmup + untimed + steps):
+        if i == warmup + untimed:
             start = time.perf_counter()
         action = agent.select_action(ts.observation, explore=True)
         nxt = env.step(action)
@@ -82,7 +86,7 @@ SB3 = _COMMON + textwrap.dedent('''
 
     class Clock(BaseCallback):
         def _on_step(self):
-            if self.num_timesteps == warmup:
+            if self.num_timesteps == warmup + untimed:
                 self.start = time.perf_counter()
             return True
 
@@ -92,7 +96,7 @@ SB3 = _COMMON + textwrap.dedent('''
                  action_noise=NormalActionNoise(np.zeros(6), 0.1 * np.ones(6)),
                  policy_kwargs=dict(net_arch=[256, 256]), seed=0, device='cpu')
     clock = Clock()
-    model.learn(total_timesteps=warmup + steps, callback=clock)
+    model.learn(total_timesteps=warmup + untimed + steps, callback=clock)
     print(json.dumps({'steps_per_second': steps / (time.perf_counter() - clock.start)}))
 ''')
 
@@ -107,8 +111,8 @@ def setup():
 
 def _run(code, args, variant='highest'):
   env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
-  out = subprocess.run([PYTHON, '-c', code, str(args.warmup), str(args.steps),
-                        str(args.threads), variant], cwd=ROOT, env=env, check=True,
+  out = subprocess.run([PYTHON, '-c', code, str(args.warmup), str(args.untimed),
+                        str(args.steps), str(args.threads), variant], cwd=ROOT, env=env, check=True,
                        capture_output=True, text=True).stdout
   return json.loads(out.strip().splitlines()[-1])['steps_per_second']
 
@@ -118,10 +122,13 @@ def main():
   parser.add_argument('--setup', action='store_true')
   parser.add_argument('--repeats', type=int, default=3)
   parser.add_argument('--warmup', type=int, default=1000)
+  parser.add_argument('--untimed', type=int, default=100,
+                      help='learning steps before the clock starts')
   parser.add_argument('--steps', type=int, default=2000)
   parser.add_argument('--threads', type=int, default=2)
   parser.add_argument('--variants', nargs='+', default=['highest', 'medium'],
-                      help='ours at these float32 matmul precisions')
+                      help="ours at these float32 matmul precisions, '+compiled' "
+                           'for the compiled update')
   args = parser.parse_args()
   if args.setup:
     setup()
@@ -140,7 +147,8 @@ def main():
     print(f'{name:34s} {median[name]:7.1f} env steps/s  {median[name] / median[reference]:.2f}x'
           f'  (runs: {", ".join(f"{v:.1f}" for v in values)})')
   print(f'({args.threads} torch threads, {args.steps} learning steps after '
-        f'{args.warmup} warm-up steps, median of {args.repeats}; SB3 uses fp32 matmuls)')
+        f'{args.warmup} warm-up and {args.untimed} untimed learning steps, median of '
+        f'{args.repeats}; SB3 uses fp32 matmuls)')
 
 
 if __name__ == '__main__':

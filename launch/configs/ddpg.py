@@ -5,6 +5,7 @@ import os
 import ml_collections
 from ml_collections import config_dict
 
+from agents import compiled_update
 from agents.ddpg import EXPLORATION
 from hier_composer import validation as v
 from launch import configs
@@ -44,6 +45,9 @@ def get_config():
       # critic(s) and targets the agent starts from; observation_keys must
       # then name the observations that checkpoint read, in its order.
       warm_start='',
+      # The update compiled into one graph by torch.compile (agents/compiled_update.py):
+      # faster per update, 10-60 s of compilation at the start, needs a C++ compiler.
+      compile_update=False,
   ))
 
 
@@ -73,16 +77,25 @@ RULES = dict(
     param_noise_adapt_every=v.POSITIVE_INT,
     observation_keys=v.optional(v.STRINGS),
     warm_start=v.STRING,
+    compile_update=v.BOOLEAN,
 )
 
 
 def check(config, prefix='config.agent'):
   """What one key's rule cannot say."""
   configs.check_batch_fits(config, prefix)
+  check_compiler(config, prefix)
   if config.warm_start:
     from launch import factory  # pylint: disable=g-import-not-at-top  (factory imports this)
     if not os.path.isfile(factory.resolve_path(config.warm_start)):
       raise v.ConfigError(f'{prefix}.warm_start={config.warm_start}: no such checkpoint')
+
+
+def check_compiler(config, prefix):
+  """`compile_update` needs inductor's C++ compiler: say so before a run starts."""
+  if config.compile_update and not compiled_update.compiler_available():
+    raise v.ConfigError(f'{prefix}.compile_update=True: no C++ compiler (c++, g++ or '
+                        'clang++) on PATH for torch.compile; install one or set it False')
 
 
 def experiment_overrides():

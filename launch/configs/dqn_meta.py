@@ -66,6 +66,7 @@ def get_config():
       critic_warmup=5_000,
       explore=True,               # the option's own exploration (parameter noise)
       updates_per_step=1,         # an option learner's updates per env step it ran
+      compile_update=False,       # each learner's update compiled (launch/configs/ddpg.py)
   ))
   # A residual learner instead (agents/residual.py): one DDPG learner adds a
   # correction of at most `scale` half action ranges to whichever option
@@ -115,6 +116,7 @@ RULES = dict(
         critic_warmup=v.NONNEGATIVE_INT,
         explore=v.BOOLEAN,
         updates_per_step=v.POSITIVE_INT,
+        compile_update=v.BOOLEAN,
     ),
     residual=dict(
         enabled=v.BOOLEAN,
@@ -135,6 +137,8 @@ def check(config, prefix='config.agent'):
         f'1..{config.steps_per_option - 1} (below steps_per_option)')
   configs.check_batch_fits(config.finetune, f'{prefix}.finetune')
   configs.check_batch_fits(config.residual.learner, f'{prefix}.residual.learner')
+  ddpg.check_compiler(config.finetune, f'{prefix}.finetune')
+  ddpg.check_compiler(config.residual.learner, f'{prefix}.residual.learner')
   if config.finetune.enabled and config.residual.enabled:
     raise v.ConfigError(f'{prefix}.finetune.enabled=True and {prefix}.residual.enabled=True: '
                         'expected at most one (the residual corrects frozen options)')
