@@ -137,13 +137,19 @@ def _differing(saved, defaults, prefix=''):
   return differ
 
 
+# Settings that change how fast a run trains, not what it learns: never part
+# of a method's name.
+SPEED_SETTINGS = ('compile_update',)
+
+
 def _variant_settings(agent, section):
   """The settings of the agent config's `section` (a meta-controller's
   'finetune' or 'residual') that differ from the defaults, e.g.
   '(lr=0.0003)', '(updates_per_step=2)' or '(learner.actor_lr=0.0003)'; ''
   for the defaults."""
   from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
-  differ = _differing(agent[section], dqn_meta.get_config()[section])
+  differ = {k: v for k, v in _differing(agent[section], dqn_meta.get_config()[section]).items()
+            if k.split('.')[-1] not in SPEED_SETTINGS}
   if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:
     differ = dict(lr=differ.pop('actor_lr'), **{k: v for k, v in differ.items()
                                                  if k != 'critic_lr'})

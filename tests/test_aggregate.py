@@ -78,17 +78,20 @@ def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
             dict(meta, finetune={'enabled': True}))
   _fake_run(tmp_path / 'cut', 's0', 'dqn_meta', 'train', {'train': [5, 6]},
             dict(meta, interrupt_every=5))
-  # Fine-tuning settings other than the defaults name their own variant.
+  # Fine-tuning settings other than the defaults name their own variant;
+  # a speed setting (the compiled update) does not.
   _fake_run(tmp_path / 'fast', 's0', 'dqn_meta', 'train', {'train': [7]},
             dict(meta, finetune={'enabled': True, 'actor_lr': 3e-4, 'critic_lr': 3e-4,
                                  'critic_warmup': 5_000}))
   _fake_run(tmp_path / 'more', 's0', 'dqn_meta', 'train', {'train': [8]},
-            dict(meta, finetune={'enabled': True, 'updates_per_step': 2, 'critic_lr': 3e-4}))
+            dict(meta, finetune={'enabled': True, 'updates_per_step': 2, 'critic_lr': 3e-4,
+                                 'compile_update': True}))
   _fake_run(tmp_path / 'corrected', 's0', 'dqn_meta', 'train', {'train': [9]},
             dict(meta, residual={'enabled': True, 'scale': 0.5}))
   _fake_run(tmp_path / 'smaller', 's0', 'dqn_meta', 'train', {'train': [10]},
             dict(meta, residual={'enabled': True, 'scale': 0.25,
-                                 'learner': {'actor_lr': 3e-4, 'hidden_sizes': [256, 256]}}))
+                                 'learner': {'actor_lr': 3e-4, 'hidden_sizes': [256, 256],
+                                             'compile_update': True}}))
   groups = aggregate.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more',
                                                      'corrected', 'smaller')])
   assert sorted(m for m, _ in groups) == [
