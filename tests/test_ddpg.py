@@ -12,10 +12,14 @@ from launch.configs import ddpg as ddpg_config
 from tests.test_dqn import _train
 
 
-def _agent(env, **overrides):
+def _config(**overrides):
   config = ddpg_config.get_config()
   config.update(overrides)
-  return DDPG(env.observation_spec(), env.action_spec(), config, 0)
+  return config
+
+
+def _agent(env, **overrides):
+  return DDPG(env.observation_spec(), env.action_spec(), _config(**overrides), 0)
 
 
 class _RandomPolicy:
@@ -132,36 +136,42 @@ def test_random_steps_after_reset_begin_every_training_episode():
 def test_compiled_update_matches_the_eager_one(monkeypatch):
   """The update compiled into one graph (`compile_update`) takes the same
   step as the eager one: critic-only (TD3's delay), critic + actor, and a
-  critic-only step that still moves the targets (`train_actor=False`).
-  Traced without inductor's code generation (a minute of C++ compilation
-  on CI); `benchmarks/train_speed.py --variants compiled` runs inductor's."""
+  critic-only step that still moves the targets (`train_actor=False`); for
+  a second agent too, which reuses the first one's graphs (a meta-controller
+  fine-tunes several). Traced without inductor's code generation (a minute
+  of C++ compilation on CI); `benchmarks/train_speed.py --variants
+  medium+compiled` runs inductor's."""
   monkeypatch.setattr(compiled_update, 'BACKEND', 'aot_eager')
   torch.set_num_threads(1)
   env = hier_composer.load('run', random_state=0)
   settings = dict(hidden_sizes=(16, 16), batch_size=32, random_steps=0, learning_starts=0,
                   twin_critics=True, target_noise=0.2, policy_delay=2)
-  eager, compiled = _agent(env, **settings), _agent(env, compile_update=True, **settings)
-  rng = np.random.RandomState(0)
-  size = eager.flatten.size
-  for _ in range(64):
-    transition = (rng.randn(size), rng.uniform(-1, 1, 6), rng.randn(), 1.0, rng.randn(size))
-    eager.replay.add(*transition)
-    compiled.replay.add(*transition)
-  eager.steps = compiled.steps = 64
-  for train_actor in (True, True, True, True, False, False):
-    losses = eager._update_once(train_actor), compiled._update_once(train_actor)
-    assert losses[0].keys() == losses[1].keys()
-    for name in losses[0]:
-      assert losses[1][name] == pytest.approx(losses[0][name], rel=1e-4, abs=1e-6), name
-  states = eager.state_dict(include_replay=False), compiled.state_dict(include_replay=False)
-  for name in ('actor', 'critic', 'critic2', 'actor_target', 'critic_target', 'critic2_target'):
-    for key, value in states[0][name].items():
-      torch.testing.assert_close(states[1][name][key], value, rtol=1e-4, atol=1e-6)
-  for opt in ('actor_opt', 'critic_opt'):
-    for index, state in states[0][opt]['state'].items():
-      for key, value in state.items():
-        torch.testing.assert_close(states[1][opt]['state'][index][key], value,
-                                   rtol=1e-4, atol=1e-7)
-  # The weights moved: the two agents did not match by staying where they began.
-  assert not torch.equal(states[1]['actor']['net.0.weight'],
-                         _agent(env, **settings).actor.state_dict()['net.0.weight'])
+  for seed in (0, 1):
+    eager = DDPG(env.observation_spec(), env.action_spec(),
+                 _config(**settings), seed)
+    compiled = DDPG(env.observation_spec(), env.action_spec(),
+                    _config(compile_update=True, **settings), seed)
+    rng = np.random.RandomState(seed)
+    size = eager.flatten.size
+    for _ in range(64):
+      transition = (rng.randn(size), rng.uniform(-1, 1, 6), rng.randn(), 1.0, rng.randn(size))
+      eager.replay.add(*transition)
+      compiled.replay.add(*transition)
+    eager.steps = compiled.steps = 64
+    initial_actor = eager.actor.state_dict()['net.0.weight'].clone()
+    for train_actor in (True, True, True, True, False, False):
+      losses = eager._update_once(train_actor), compiled._update_once(train_actor)
+      assert losses[0].keys() == losses[1].keys()
+      for name in losses[0]:
+        assert losses[1][name] == pytest.approx(losses[0][name], rel=1e-4, abs=1e-6), name
+    states = eager.state_dict(include_replay=False), compiled.state_dict(include_replay=False)
+    for name in ('actor', 'critic', 'critic2', 'actor_target', 'critic_target', 'critic2_target'):
+      for key, value in states[0][name].items():
+        torch.testing.assert_close(states[1][name][key], value, rtol=1e-4, atol=1e-6)
+    for opt in ('actor_opt', 'critic_opt'):
+      for index, state in states[0][opt]['state'].items():
+        for key, value in state.items():
+          torch.testing.assert_close(states[1][opt]['state'][index][key], value,
+                                     rtol=1e-4, atol=1e-7)
+    # The weights moved: the two agents did not match by staying where they began.
+    assert not torch.equal(states[1]['actor']['net.0.weight'], initial_actor)
