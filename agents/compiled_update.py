@@ -75,8 +75,9 @@ def _adam_step(params, grads, exp_avgs, exp_avg_sqs, steps, lr, betas, eps):
 
 
 class CompiledUpdate:
-  """`update(batch, smoothing, train_actor, delayed)` -> (critic loss,
-  actor loss or None) as tensors, for a DDPG agent's networks."""
+  """A DDPG agent's update, called as its eager one is:
+  `(batch, smoothing, train_actor, delayed)` -> (critic loss, actor loss or
+  None) as tensors."""
 
   def __init__(self, agent):
     self.agent = agent
