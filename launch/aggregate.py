@@ -45,7 +45,7 @@ SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.cs
 # '': named by the agent alone.
 LIBRARIES = {'': REPORT_LIBRARY, 'rough': ROUGH_LIBRARY, 'rough_600k': ROUGH_600K_LIBRARY}
 METRICS = ('distance_mean', 'blocks_cleared_mean', 'stuck_on_block_mean',
-           'upside_down_mean')
+           'upside_down_mean', 'fell_in_gap_mean')
 # The terrains' names of the block course's metrics (a block is one kind of
 # feature): their evaluations are read under the course's names, so one set
 # of tables serves both.
@@ -216,10 +216,12 @@ def summarize_group(runs):
 
 def table(groups):
   rows = {key: summarize_group(runs) for key, runs in groups.items()}
+  # Episodes that ended in a pit: a column only where some did (`gaps`).
+  pits = any(r.get('fell_in_gap_mean') for r in rows.values())
   lines = ['| method | eval layout | runs | episodes | return mean +- std (episodes) | '
            'IQM of run means [95% CI] | distance | cleared (blocks or features) | stuck | '
-           'upside down |',
-           '|---|---|---|---|---|---|---|---|---|---|']
+           'upside down |' + (' fell in a pit |' if pits else ''),
+           '|---|---|---|---|---|---|---|---|---|---|' + ('---|' if pits else '')]
   for (method, layout), r in sorted(rows.items()):
     lines.append(
         f"| {method} | {layout} | {r['runs']} | {r['episodes']} | "
@@ -228,7 +230,8 @@ def table(groups):
         f"{r.get('distance_mean', float('nan')):.1f} | "
         f"{r.get('blocks_cleared_mean', float('nan')):.1f} | "
         f"{r.get('stuck_on_block_mean', float('nan')):.2f} | "
-        f"{r.get('upside_down_mean', float('nan')):.2f} |")
+        f"{r.get('upside_down_mean', float('nan')):.2f} |"
+        + (f" {r.get('fell_in_gap_mean', float('nan')):.2f} |" if pits else ''))
   lines += ['', '| eval layout | P(A > B) | A | B | 95% CI |', '|---|---|---|---|---|']
   layouts = sorted({layout for _, layout in rows})
   for layout in layouts:

@@ -38,6 +38,18 @@ def test_aggregate_matches_the_runs(tmp_path):
   assert '25.0 +- 11.2' in markdown
   with pytest.raises(ValueError, match='no finished runs'):
     aggregate.collect(tmp_path / 'empty')
+  assert 'fell in a pit' not in markdown  # no run ended in a pit
+
+
+def test_the_table_counts_falls_into_pits_where_some_episode_ended_in_one(tmp_path):
+  _fake_run(tmp_path, 'a0', 'dqn_meta', 'train', {'train': [10, 20]})
+  gaps = tmp_path / 'a0' / 'eval_train.json'
+  gaps.write_text(json.dumps(dict(json.loads(gaps.read_text()), fell_in_gap_mean=0.25)))
+  _fake_run(tmp_path, 'b0', 'ddpg', 'train', {'train': [0, 2]})
+  header, rule, *rows = aggregate.table(aggregate.collect(tmp_path))[0].split('\n\n')[0].splitlines()
+  assert header.endswith('| upside down | fell in a pit |') and rule.count('---') == 11
+  assert rows[1].startswith('| dqn_meta (trained on train) |') and rows[1].endswith('| 0.50 | 0.25 |')
+  assert rows[0].endswith('| 0.50 | nan |')  # its evaluation predates the metric
 
 
 def test_archive_copies_the_small_files_only(tmp_path):
