@@ -151,7 +151,7 @@ def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain, monkey
       for c in configs.values())
   finetune = configs['arm=meta_rough_finetune-seed=3']
   assert finetune.agent.name == 'dqn_meta' and finetune.agent.finetune.enabled
-  assert finetune.seed == 3
+  assert finetune.agent.finetune.compile_update and finetune.seed == 3
   assert not configs['arm=meta_report-seed=0'].agent.finetune.enabled
   assert 'report' in configs['arm=meta_report-seed=0'].agent.option_paths[0]
   scratch, transfer = configs['arm=td3-seed=0'].agent, configs['arm=td3_transfer-seed=0'].agent
@@ -160,8 +160,10 @@ def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain, monkey
   assert 'terrain_ahead' not in transfer.observation_keys
   for agent in (scratch, transfer):
     assert agent.twin_critics and agent.target_noise == 0.2 and agent.policy_delay == 2
-  if extra:
-    assert not configs['arm=ddpg-seed=0'].agent.twin_critics
+    assert agent.compile_update
+  if extra:  # as its archived runs were made
+    assert not (configs['arm=ddpg-seed=0'].agent.twin_critics
+                or configs['arm=ddpg-seed=0'].agent.compile_update)
 
 
 def test_a_grid_arm_the_sweep_lacks_is_named(tmp_path):

@@ -65,17 +65,21 @@ def adaptation(terrain, total_steps=200_000, eval_every=10_000, extra_arms=()):
   `run_rough_600k`) and over the report's, frozen and fine-tuned; DDPG with
   TD3's switches from scratch; the course's TD3 baseline fine-tuned on the
   terrain (it reads the course's observations only). `extra_arms` adds
-  arms after these: 'ddpg', plain DDPG from scratch."""
+  arms after these: 'ddpg', plain DDPG from scratch (its runs on hurdles
+  predate the compiled update, so it keeps the eager one). The arms that
+  make DDPG updates compile them (`compile_update`: the same updates, about
+  10% faster here)."""
   meta = lambda library, finetune: {'agent': 'dqn_meta', 'overrides': {'agent': {
-      'option_paths': library, 'finetune': {'enabled': finetune}}}}
+      'option_paths': library,
+      'finetune': {'enabled': True, 'compile_update': True} if finetune else {'enabled': False}}}}
   arms = {
       'meta_rough': meta(ROUGH_600K_LIBRARY, False),
       'meta_report': meta(REPORT_LIBRARY, False),
       'meta_rough_finetune': meta(ROUGH_600K_LIBRARY, True),
       'meta_report_finetune': meta(REPORT_LIBRARY, True),
-      'td3': {'agent': 'ddpg', 'overrides': {'agent': dict(TD3_SWITCHES)}},
+      'td3': {'agent': 'ddpg', 'overrides': {'agent': dict(TD3_SWITCHES, compile_update=True)}},
       'td3_transfer': {'agent': 'ddpg', 'overrides': {'agent': dict(
-          TD3_SWITCHES, warm_start=COURSE_BASELINE,
+          TD3_SWITCHES, compile_update=True, warm_start=COURSE_BASELINE,
           observation_keys=_course_observation_keys())}},
       'ddpg': {'agent': 'ddpg'},
   }
