@@ -456,11 +456,12 @@ def adaptation_table(groups, at_steps, fractions, count_pretraining=False):
             for m, cs in curves.items()}
   best_method = max(finals, key=finals.get)
   best = finals[best_method]
-  if best <= 0:
-    raise ValueError(f'best final return {best:.1f} ({best_method}): fractions of it '
-                     'need a positive best')
+  # A fraction of a best that is not positive is no target (a terrain where
+  # every method so far loses reward, e.g. standing still at a pit).
+  positive = best > 0
   at_header = ' | '.join(f'return at {s:,}' for s in at_steps)
-  reach_header = ' | '.join(f'{f:.0%} of best ({f * best:.0f})' for f in fractions)
+  reach_header = ' | '.join(f'{f:.0%} of best ({f * best:.0f})' if positive
+                            else f'{f:.0%} of best (none: best <= 0)' for f in fractions)
   lines = [f'Best final return: {best:.1f} ({best_method}).', '',
            f'| method | runs | pre-training env steps | {at_header} | {reach_header} |',
            '|---|---|---|' + '---|' * (len(at_steps) + len(fractions))]
@@ -471,7 +472,8 @@ def adaptation_table(groups, at_steps, fractions, count_pretraining=False):
                 if v is not None]
       cells.append(f'{np.mean(values):.1f} ({len(values)}/{len(run_dirs)})' if values
                    else _no_return_at(curves[method], step))
-    cells += [_steps_to_reach_cell(curves[method], f * best) for f in fractions]
+    cells += [_steps_to_reach_cell(curves[method], f * best) if positive else '-'
+              for f in fractions]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')
   return '\n'.join(lines) + '\n'

@@ -154,6 +154,15 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
   assert aggregate.pretraining_env_steps(run) is None
 
 
+def test_a_best_final_return_below_zero_gives_returns_but_no_fractions_of_it(tmp_path):
+  _fake_run(tmp_path, 'd0', 'ddpg', 'train', {'train': [-5]}, {'name': 'ddpg'})
+  _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, -20)])
+  table = aggregate.adaptation_table(aggregate.collect(tmp_path), [50_000], [0.5])
+  assert table.startswith('Best final return: -20.0 (ddpg (trained on train)).')
+  assert '| 50% of best (none: best <= 0) |' in table
+  assert '| ddpg (trained on train) | 1 | 0 | 100.0 (1/1) | - |' in table
+
+
 def test_counting_pretraining_moves_each_run_by_its_options_env_steps(tmp_path, monkeypatch):
   monkeypatch.chdir(tmp_path)
   (tmp_path / 'checkpoints').mkdir()
