@@ -10,7 +10,7 @@ networks, optimizers, random draws and checkpoints stay the eager agent's:
 an update matches the eager one to float rounding (tests/test_ddpg.py).
 
 It needs a C++ compiler at run time (inductor's CPU backend) and compiles
-for 10-60 s at the first update of a process.
+for 10-80 s at the first update of a process.
 """
 
 import shutil
@@ -91,11 +91,11 @@ class CompiledUpdate:
     self.critic_targets = [{k: p.detach() for k, p in m.named_parameters()}
                            for m in (agent.critic_target, agent.critic2_target)
                            if m is not None]
-    self.online = list(self.actor.values()) + [p for c in self.critics for p in c.values()]
+    self._actor_params = list(self.actor.values())
+    self._critic_params = [p for c in self.critics for p in c.values()]
+    self.online = self._actor_params + self._critic_params
     self.target = (list(self.actor_target.values())
                    + [p for c in self.critic_targets for p in c.values()])
-    self._critic_params = [p for c in self.critics for p in c.values()]
-    self._actor_params = list(self.actor.values())
     # The optimizers' state is keyed by the parameters themselves.
     self._critic_parameters = [p for m in (agent.critic, agent.critic2) if m is not None
                                for p in m.parameters()]
