@@ -175,3 +175,12 @@ def test_compiled_update_matches_the_eager_one(monkeypatch):
                                      rtol=1e-4, atol=1e-7)
     # The weights moved: the two agents did not match by staying where they began.
     assert not torch.equal(states[1]['actor']['net.0.weight'], initial_actor)
+
+
+def test_compile_update_without_a_compiler_is_refused_before_the_run(monkeypatch):
+  from hier_composer import validation  # pylint: disable=g-import-not-at-top
+  monkeypatch.setattr(compiled_update, 'compiler_available', lambda: False)
+  with pytest.raises(validation.ConfigError,
+                     match=r'config.agent.compile_update=True: no C\+\+ compiler'):
+    ddpg_config.check(_config(compile_update=True))
+  ddpg_config.check(_config())  # the eager update needs none

@@ -46,7 +46,7 @@ def get_config():
       # then name the observations that checkpoint read, in its order.
       warm_start='',
       # The update compiled into one graph by torch.compile (agents/compiled_update.py):
-      # faster per update, 10-60 s of compilation at the start, needs a C++ compiler.
+      # faster per update, 10-80 s of compilation at the start, needs a C++ compiler.
       compile_update=False,
   ))
 
