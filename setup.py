@@ -22,7 +22,7 @@ setuptools.setup(
         'pillow>=9',
     ],
     extras_require={
-        'test': ['pytest>=7', 'matplotlib>=3.7', 'gymnasium>=1.0', 'shimmy>=2.0',
+        'test': ['pytest>=7', 'pytest-xdist>=3', 'matplotlib>=3.7', 'gymnasium>=1.0', 'shimmy>=2.0',
                  'imageio>=2', 'stable-baselines3>=2.3'],
         # Gymnasium ids for every task (hier_composer/gymnasium_envs.py);
         # imageio: Gymnasium's MuJoCo renderer, which shimmy imports.
