@@ -35,6 +35,7 @@ import sys
 import numpy as np
 
 from launch import run_folder
+from launch.configs import experiment as experiment_config
 from launch.configs.dqn_meta import REPORT_LIBRARY
 from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
 from launch.configs.dqn_meta import ROUGH_LIBRARY
@@ -137,11 +138,6 @@ def _differing(saved, defaults, prefix=''):
   return differ
 
 
-# Settings that change how fast a run trains, not what it learns: never part
-# of a method's name.
-SPEED_SETTINGS = ('compile_update',)
-
-
 def _variant_settings(agent, section):
   """The settings of the agent config's `section` (a meta-controller's
   'finetune' or 'residual') that differ from the defaults, e.g.
@@ -149,7 +145,7 @@ def _variant_settings(agent, section):
   for the defaults."""
   from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
   differ = {k: v for k, v in _differing(agent[section], dqn_meta.get_config()[section]).items()
-            if k.split('.')[-1] not in SPEED_SETTINGS}
+            if k.split('.')[-1] not in experiment_config.SPEED_SETTINGS}
   if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:
     differ = dict(lr=differ.pop('actor_lr'), **{k: v for k, v in differ.items()
                                                  if k != 'critic_lr'})

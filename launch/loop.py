@@ -67,16 +67,20 @@ def _flat(tree, prefix='config'):
 
 def check_resume_config(saved, config):
   """Raises ConfigError naming every key where `config` differs from the
-  run's saved config; only total_steps may change, and only grow."""
+  run's saved config; only total_steps (and only grow) and the speed
+  settings (experiment_config.SPEED_SETTINGS, anywhere in the config) may
+  change."""
   before = _flat(json.loads(experiment_config.from_saved(saved).to_json()))
   after = _flat(json.loads(config.to_json()))
   differ = sorted(k for k in set(before) | set(after)
                   if before.get(k) != after.get(k)
-                  and k[len('config.'):] not in RESUMABLE_KEYS)
+                  and k[len('config.'):] not in RESUMABLE_KEYS
+                  and k.split('.')[-1] not in experiment_config.SPEED_SETTINGS)
   if differ:
     details = ', '.join(f'{k} (saved {before.get(k)!r}, now {after.get(k)!r})' for k in differ)
     raise ConfigError(f'--resume with a config that differs from the saved one: {details}; '
-                      'only total_steps may change on resume')
+                      'only total_steps (growing) and the speed settings '
+                      f'{list(experiment_config.SPEED_SETTINGS)} may change on resume')
   if config.total_steps < saved['total_steps']:
     raise ConfigError(f'config.total_steps={config.total_steps}: expected >= the saved '
                       f"{saved['total_steps']} on resume (a run may only grow)")

@@ -8,7 +8,8 @@ r"""Trains an agent on a task: flags -> config -> `run_experiment`.
 Any config field can be overridden with --config.<path>=<value>. A bad
 override (unknown key, wrong type, invalid value) exits non-zero with one
 line naming it, before anything is written. `--resume` continues the run in
---workdir with the same config (only --config.total_steps may grow).
+--workdir with the same config (only --config.total_steps may grow, and the
+speed settings compile_update and torch_threads may change).
 Ctrl-C or SIGTERM finishes the episode in progress, writes a checkpoint and
 exits.
 """

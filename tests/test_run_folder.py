@@ -7,6 +7,7 @@ import os
 import time
 
 import pytest
+import torch
 
 from agents import checkpoint
 from launch import loop
@@ -100,6 +101,28 @@ def test_resume_refuses_another_config_and_names_the_keys(tmp_path, change, name
     loop.run_experiment(config, workdir, resume=True)
   assert named in str(raised.value) and 'total_steps' not in str(raised.value).split(';')[0]
   assert {n: (workdir / n).read_bytes() for n in os.listdir(workdir)} == before
+
+
+def test_speed_settings_may_change_on_resume(tmp_path):
+  """compile_update and torch_threads change how fast a run trains, not what
+  it learns: a run may go on with them changed, and its config says so."""
+  workdir = tmp_path / 'run'
+  loop.run_experiment(_config(100), workdir)
+  config = _config(200)
+  config.torch_threads = 2
+  threads = torch.get_num_threads()
+  try:
+    loop.run_experiment(config, workdir, resume=True)
+  finally:
+    torch.set_num_threads(threads)  # the process's, for the tests after this one
+  saved = json.loads((workdir / run_folder.CONFIG).read_text())
+  assert saved['torch_threads'] == 2 and saved['total_steps'] == 200
+  config.agent.compile_update = True
+  loop.check_resume_config(saved, config)
+  config.agent.actor_lr = 1e-4
+  with pytest.raises(ConfigError, match=r'config.agent.actor_lr .*; only total_steps '
+                     r"\(growing\) and the speed settings \['compile_update', 'torch_threads'\]"):
+    loop.check_resume_config(saved, config)
 
 
 def test_resume_on_another_task_is_refused(tmp_path):

@@ -21,6 +21,11 @@ MATMUL_PRECISIONS = ('highest', 'high', 'medium')
 EVALUATION_SEED = 12345
 CARD_EVALUATION_SEED = 54321
 
+# Settings that change how fast a run trains, not what it learns (the
+# compiled update is the eager one to float rounding): they may change on
+# --resume, and method names in tables leave them out.
+SPEED_SETTINGS = ('compile_update', 'torch_threads')
+
 RULES = dict(
     seed=v.NONNEGATIVE_INT,
     total_steps=v.POSITIVE_INT,

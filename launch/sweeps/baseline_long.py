@@ -7,7 +7,9 @@ every 10k env steps) also give its return at the 860k + 200k of the library
 before it, and at every budget in between. Same settings as
 baseline_td3.py's runs but the total, so one of them (its folder copied to
 `<dir>/seed=<n>` without result.json and the eval_*.json files) trains on
-from its 300k env steps to the same run."""
+from its 300k env steps to the same run. Its updates are compiled
+(`compile_update`, a speed setting: the same updates, about 10% faster
+here; a run begun without it goes on with it)."""
 
 from launch.sweeps import baseline_td3
 
@@ -19,4 +21,5 @@ def get_sweep():
   sweep.grid = {'seed': [0, 1, 2]}
   sweep.overrides.total_steps = HIERARCHY_TOTAL_ENV_STEPS
   sweep.overrides.task = {'layout': 'train'}
+  sweep.overrides.agent.compile_update = True
   return sweep
