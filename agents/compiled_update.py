@@ -96,16 +96,17 @@ class CompiledUpdate:
     self.online = self._actor_params + self._critic_params
     self.target = (list(self.actor_target.values())
                    + [p for c in self.critic_targets for p in c.values()])
-    # The optimizers' state is keyed by the parameters themselves.
-    self._critic_parameters = [p for m in (agent.critic, agent.critic2) if m is not None
+    # The optimizers' state is keyed by the parameters themselves, not by the
+    # detached views above.
+    self._critic_opt_keys = [p for m in (agent.critic, agent.critic2) if m is not None
                                for p in m.parameters()]
-    self._actor_parameters = list(agent.actor.parameters())
+    self._actor_opt_keys = list(agent.actor.parameters())
     self._compiled = torch.compile(self._step, fullgraph=True, backend=BACKEND)
 
   def __call__(self, batch, smoothing, train_actor, delayed):
     agent = self.agent
-    critic_state = _adam_state(agent.critic_opt, self._critic_parameters)
-    actor_state = _adam_state(agent.actor_opt, self._actor_parameters)
+    critic_state = _adam_state(agent.critic_opt, self._critic_opt_keys)
+    actor_state = _adam_state(agent.actor_opt, self._actor_opt_keys)
     return self._compiled(batch, smoothing, critic_state, actor_state,
                           _adam_hyperparameters(agent.critic_opt),
                           _adam_hyperparameters(agent.actor_opt),
