@@ -3,6 +3,8 @@ r"""Runs a grid of experiments as Ray tasks, locally or on a cluster.
     python launch/sweep.py --sweep=launch/sweeps/table1.py --dir=runs/table1
     python launch/sweep.py --sweep=launch/sweeps/table1.py --dir=runs/table1 \
         --ray_address=auto          # or HOST:PORT of a running cluster
+    python launch/sweep.py --sweep=launch/sweeps/table1.py --dir=runs/table1 \
+        --status                    # each run's progress; runs nothing
 
 A sweep file defines `get_sweep()` returning a ConfigDict:
 
@@ -33,6 +35,8 @@ skips finished runs and resumes interrupted ones from their checkpoints; a
 failing run is reported with its error and the others go on.
 """
 
+import collections
+import csv
 import importlib.util
 import itertools
 import os
@@ -180,6 +184,60 @@ def is_finished(run_dir, sweep):
   return not run_folder.missing_results(run_dir, sweep.evaluate_on)
 
 
+def _last_row(path):
+  """The last row of a run's CSV log as a dict; None if it has none."""
+  if not os.path.exists(path):
+    return None
+  with open(path, newline='') as f:
+    rows = list(csv.DictReader(f))
+  return rows[-1] if rows else None
+
+
+def run_status(sweep, run_dir, total_steps):
+  """One run's progress, read from its files alone (no checkpoint is
+  loaded, no lock taken, so it is safe beside a running sweep): its state
+  ('not started', 'training', 'evaluating' or 'finished'), the env steps of
+  its logged episodes (a resume continues from the last checkpoint, at
+  most `checkpoint_every` behind) and its last evaluation during training."""
+  episode = _last_row(os.path.join(run_dir, run_folder.EPISODES_CSV))
+  evaluation = _last_row(os.path.join(run_dir, run_folder.EVAL_CSV))
+  missing = run_folder.missing_results(run_dir, sweep.evaluate_on)
+  if not missing:
+    state = 'finished'
+  elif run_folder.RESULT not in missing:
+    done = len(sweep.evaluate_on) - len(missing)
+    state = f'evaluating ({done} of {len(sweep.evaluate_on)} done)'
+  else:
+    state = 'training' if episode else 'not started'
+  return {'state': state, 'steps': int(episode['step']) if episode else 0,
+          'total_steps': total_steps,
+          'last_eval': (int(evaluation['step']), float(evaluation['return_mean']))
+                       if evaluation else None}
+
+
+def sweep_status(sweep_path, sweep_dir, only=None):
+  """{run name: run_status(...)} for the sweep's runs (`only`: as run_sweep's)."""
+  sweep = load_sweep(sweep_path)
+  return {name: run_status(sweep, os.path.join(sweep_dir, name),
+                           build_config(sweep, assignment).total_steps)
+          for name, assignment in expand(sweep) if not only or re.search(only, name)}
+
+
+def format_status(statuses):
+  """One line per run, then the count of runs per state."""
+  width = max(map(len, statuses), default=0)
+  lines = []
+  for name, s in statuses.items():
+    line = f"{name:<{width}}  {s['state']:<26} {s['steps']:>9,} of {s['total_steps']:,} env steps"
+    if s['last_eval']:
+      line += f"  last evaluation {s['last_eval'][1]:.1f} at {s['last_eval'][0]:,}"
+    lines.append(line)
+  states = collections.Counter(s['state'].split(' (')[0] for s in statuses.values())
+  lines.append(f'{len(statuses)} runs: ' + ', '.join(
+      f'{states[k]} {k}' for k in ('finished', 'evaluating', 'training', 'not started')))
+  return '\n'.join(lines)
+
+
 def rerun_command(sweep_path, sweep_dir, name):
   """The command that reruns (or resumes) one run of a sweep alone."""
   return ' '.join(['python', 'launch/sweep.py', f'--sweep={shlex.quote(sweep_path)}',
@@ -266,6 +324,8 @@ flags.DEFINE_string('ray_address', None, 'Ray cluster address (HOST:PORT or auto
                     'default: start a local Ray with this machine\'s cores.')
 flags.DEFINE_integer('num_cpus', None, 'CPUs of the local Ray (default: all).')
 flags.DEFINE_string('only', None, 'Regular expression: run only the matching run names.')
+flags.DEFINE_bool('status', False, "Print each run's progress from its folder and exit; "
+                  'runs nothing (safe beside a running sweep).')
 
 
 def main(argv):
@@ -274,6 +334,9 @@ def main(argv):
   sweep_dir = f.dir or os.path.join(
       'runs', os.path.splitext(os.path.basename(f.sweep))[0])
   with cli.one_line_errors():
+    if f.status:
+      print(format_status(sweep_status(f.sweep, sweep_dir, f.only)))
+      return
     errors = run_sweep(f.sweep, sweep_dir, f.ray_address, f.num_cpus, f.only)
   if errors:
     sys.exit(f'error: {len(errors)} run(s) failed: {sorted(errors)} (see the log above)')

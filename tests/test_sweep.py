@@ -258,3 +258,36 @@ def test_the_shipped_sweeps_keep_the_budgets_of_their_archived_runs(name):
     if 'option_paths' in archived['agent']:
       assert [factory.resolve_path(p) for p in config.agent.option_paths] == [
           factory.resolve_path(p) for p in archived['agent']['option_paths']], run_name
+
+
+def test_status_reads_each_runs_progress_from_its_folder(tmp_path):
+  path = tmp_path / 'status.py'
+  path.write_text(open(SMOKE).read().replace(
+      "grid={'seed': [0, 1]}", "grid={'seed': [0, 1, 2, 3]}").replace(
+          'evaluate_on=()', "evaluate_on=('train', 'shifted')").replace("task='run'",
+                                                                       "task='obstacles'"))
+  sweep_dir = tmp_path / 'runs'
+  episodes = 'step,episode,return\n100,1,-5.0\n200,2,-4.0\n'
+  evaluations = 'step,episodes,return_mean\n150,1,-3.5\n'
+  for name, files in {
+      'seed=0': {'episodes.csv': episodes, 'eval.csv': evaluations, 'result.json': '{}',
+                 'eval_train.json': '{}', 'eval_shifted.json': '{}'},
+      'seed=1': {'episodes.csv': episodes, 'eval.csv': evaluations, 'result.json': '{}',
+                 'eval_train.json': '{}'},
+      'seed=2': {'episodes.csv': episodes, 'eval.csv': evaluations},
+  }.items():
+    (sweep_dir / name).mkdir(parents=True)
+    for file_name, text in files.items():
+      (sweep_dir / name / file_name).write_text(text)
+  statuses = sweep.sweep_status(str(path), str(sweep_dir))
+  assert {n: s['state'] for n, s in statuses.items()} == {
+      'seed=0': 'finished', 'seed=1': 'evaluating (1 of 2 done)', 'seed=2': 'training',
+      'seed=3': 'not started'}
+  assert statuses['seed=2']['steps'] == 200 and statuses['seed=2']['total_steps'] == 300
+  assert statuses['seed=2']['last_eval'] == (150, -3.5)
+  assert statuses['seed=3']['steps'] == 0 and statuses['seed=3']['last_eval'] is None
+  assert not (sweep_dir / 'seed=3').exists()  # reading made nothing
+  lines = sweep.format_status(statuses).splitlines()
+  assert lines[-1] == '4 runs: 1 finished, 1 evaluating, 1 training, 1 not started'
+  assert 'last evaluation -3.5 at 150' in lines[2]
+  assert list(sweep.sweep_status(str(path), str(sweep_dir), only='=1$')) == ['seed=1']
