@@ -36,7 +36,6 @@ failing run is reported with its error and the others go on.
 """
 
 import collections
-import csv
 import importlib.util
 import itertools
 import os
@@ -184,23 +183,19 @@ def is_finished(run_dir, sweep):
   return not run_folder.missing_results(run_dir, sweep.evaluate_on)
 
 
-def _last_row(path):
-  """The last row of a run's CSV log as a dict; None if it has none."""
-  if not os.path.exists(path):
-    return None
-  with open(path, newline='') as f:
-    rows = list(csv.DictReader(f))
-  return rows[-1] if rows else None
-
-
 def run_status(sweep, run_dir, total_steps):
   """One run's progress, read from its files alone (no checkpoint is
   loaded, no lock taken, so it is safe beside a running sweep): its state
   ('not started', 'training', 'evaluating' or 'finished'), the env steps of
-  its logged episodes (a resume continues from the last checkpoint, at
-  most `checkpoint_every` behind) and its last evaluation during training."""
-  episode = _last_row(os.path.join(run_dir, run_folder.EPISODES_CSV))
-  evaluation = _last_row(os.path.join(run_dir, run_folder.EVAL_CSV))
+  its logged episodes (a resume continues from the last checkpoint, which
+  may be behind them) and its last evaluation during training."""
+  from launch import plot  # pylint: disable=g-import-not-at-top  (matplotlib)
+  def last_point(train):
+    exists = os.path.exists(os.path.join(
+        run_dir, run_folder.EPISODES_CSV if train else run_folder.EVAL_CSV))
+    steps, returns = plot.read_curve(run_dir, train) if exists else ((), ())
+    return (int(steps[-1]), float(returns[-1])) if len(steps) else None
+  episode, evaluation = last_point(train=True), last_point(train=False)
   missing = run_folder.missing_results(run_dir, sweep.evaluate_on)
   if not missing:
     state = 'finished'
@@ -209,10 +204,8 @@ def run_status(sweep, run_dir, total_steps):
     state = f'evaluating ({done} of {len(sweep.evaluate_on)} done)'
   else:
     state = 'training' if episode else 'not started'
-  return {'state': state, 'steps': int(episode['step']) if episode else 0,
-          'total_steps': total_steps,
-          'last_eval': (int(evaluation['step']), float(evaluation['return_mean']))
-                       if evaluation else None}
+  return {'state': state, 'steps': episode[0] if episode else 0,
+          'total_steps': total_steps, 'last_eval': evaluation}
 
 
 def sweep_status(sweep_path, sweep_dir, only=None):
