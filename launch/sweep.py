@@ -161,6 +161,12 @@ def expand(sweep):
   return runs
 
 
+def select(runs, only):
+  """The runs of `expand(...)` whose name the regular expression `only`
+  matches (all of them without it)."""
+  return [(n, a) for n, a in runs if not only or re.search(only, n)]
+
+
 def build_config(sweep, assignment):
   arm = sweep.arms[assignment['arm']] if 'arm' in assignment else {}
   agent = arm.get('agent') or assignment.get('agent', sweep.agent)
@@ -213,7 +219,7 @@ def sweep_status(sweep_path, sweep_dir, only=None):
   sweep = load_sweep(sweep_path)
   return {name: run_status(sweep, os.path.join(sweep_dir, name),
                            build_config(sweep, assignment).total_steps)
-          for name, assignment in expand(sweep) if not only or re.search(only, name)}
+          for name, assignment in select(expand(sweep), only)}
 
 
 def format_status(statuses):
@@ -269,9 +275,7 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
   """
   import ray  # pylint: disable=g-import-not-at-top  (an optional extra)
   sweep = load_sweep(sweep_path)
-  runs = expand(sweep)
-  if only:
-    runs = [(n, a) for n, a in runs if re.search(only, n)]
+  runs = select(expand(sweep), only)
   for _, assignment in runs:
     build_config(sweep, assignment)  # every run's config is valid before any starts
   todo = [(n, a) for n, a in runs if not is_finished(os.path.join(sweep_dir, n), sweep)]
