@@ -192,9 +192,10 @@ def is_finished(run_dir, sweep):
 def run_status(sweep, run_dir, total_steps):
   """One run's progress, read from its files alone (no checkpoint is
   loaded, no lock taken, so it is safe beside a running sweep): its state
-  ('not started', 'training', 'evaluating' or 'finished'), the env steps of
-  its logged episodes (a resume continues from the last checkpoint, which
-  may be behind them) and its last evaluation during training."""
+  ('not started', 'training', 'evaluating' or 'finished'), how many of the
+  sweep's final evaluations it has, the env steps of its logged episodes (a
+  resume continues from the last checkpoint, which may be behind them) and
+  its last evaluation during training."""
   from launch import plot  # pylint: disable=g-import-not-at-top  (matplotlib)
   def last_point(train):
     exists = os.path.exists(os.path.join(
@@ -206,12 +207,13 @@ def run_status(sweep, run_dir, total_steps):
   if not missing:
     state = 'finished'
   elif run_folder.RESULT not in missing:
-    done = len(sweep.evaluate_on) - len(missing)
-    state = f'evaluating ({done} of {len(sweep.evaluate_on)} done)'
+    state = 'evaluating'
   else:
     state = 'training' if episode else 'not started'
-  return {'state': state, 'steps': episode[0] if episode else 0,
-          'total_steps': total_steps, 'last_eval': evaluation}
+  evaluated = len(sweep.evaluate_on) - len([m for m in missing if m != run_folder.RESULT])
+  return {'state': state, 'evaluated': (evaluated, len(sweep.evaluate_on)),
+          'steps': episode[0] if episode else 0, 'total_steps': total_steps,
+          'last_eval': evaluation}
 
 
 def sweep_status(sweep_path, sweep_dir, only=None):
@@ -227,11 +229,14 @@ def format_status(statuses):
   width = max(map(len, statuses), default=0)
   lines = []
   for name, s in statuses.items():
-    line = f"{name:<{width}}  {s['state']:<26} {s['steps']:>9,} of {s['total_steps']:,} env steps"
+    state = s['state']
+    if state == 'evaluating':
+      state += ' ({} of {} done)'.format(*s['evaluated'])
+    line = f"{name:<{width}}  {state:<26} {s['steps']:>9,} of {s['total_steps']:,} env steps"
     if s['last_eval']:
       line += f"  last evaluation {s['last_eval'][1]:.1f} at {s['last_eval'][0]:,}"
     lines.append(line)
-  states = collections.Counter(s['state'].split(' (')[0] for s in statuses.values())
+  states = collections.Counter(s['state'] for s in statuses.values())
   lines.append(f'{len(statuses)} runs: ' + ', '.join(
       f'{states[k]} {k}' for k in ('finished', 'evaluating', 'training', 'not started')))
   return '\n'.join(lines)

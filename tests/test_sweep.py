@@ -281,13 +281,15 @@ def test_status_reads_each_runs_progress_from_its_folder(tmp_path):
       (sweep_dir / name / file_name).write_text(text)
   statuses = sweep.sweep_status(str(path), str(sweep_dir))
   assert {n: s['state'] for n, s in statuses.items()} == {
-      'seed=0': 'finished', 'seed=1': 'evaluating (1 of 2 done)', 'seed=2': 'training',
+      'seed=0': 'finished', 'seed=1': 'evaluating', 'seed=2': 'training',
       'seed=3': 'not started'}
+  assert statuses['seed=1']['evaluated'] == (1, 2) and statuses['seed=0']['evaluated'] == (2, 2)
   assert statuses['seed=2']['steps'] == 200 and statuses['seed=2']['total_steps'] == 300
   assert statuses['seed=2']['last_eval'] == (150, -3.5)
   assert statuses['seed=3']['steps'] == 0 and statuses['seed=3']['last_eval'] is None
   assert not (sweep_dir / 'seed=3').exists()  # reading made nothing
   lines = sweep.format_status(statuses).splitlines()
   assert lines[-1] == '4 runs: 1 finished, 1 evaluating, 1 training, 1 not started'
+  assert 'evaluating (1 of 2 done)' in lines[1]
   assert 'last evaluation -3.5 at 150' in lines[2]
   assert list(sweep.sweep_status(str(path), str(sweep_dir), only='=1$')) == ['seed=1']
