@@ -157,11 +157,12 @@ TASK_DEFAULTS.update({
         rise=0.2,
         tread=(0.5, 1.0),
         shift=1.0),
-    # The three box terrains in one course: segments of one block, one
-    # hurdle or one flight of stairs, in random order (arenas/mixed.py).
+    # The terrains in one course: segments of one block, one hurdle, one
+    # flight of stairs or one pit, in random order (arenas/mixed.py); as on
+    # `gaps`, touching a pit's floor ends the episode.
     'mixed': dict(
         _TERRAIN_COMMON,
-        num_segments=60,         # ~500 m
+        num_segments=80,         # ~500 m
         segment_kinds=mixed.KINDS,
         first_feature=(3.0, 5.0),
         spacing=(3.0, 8.0),
@@ -172,7 +173,11 @@ TASK_DEFAULTS.update({
         steps_per_flight=3,
         rise=0.2,
         tread=(0.5, 1.0),
-        shift=1.0),
+        gap_width=(0.2, 0.7),
+        pit_depth=0.5,
+        shift=1.0,
+        pit_ends_episode=True,
+        pit_penalty=0.0),
 })
 
 ALL_TASKS = tuple(TASK_DEFAULTS)
@@ -248,7 +253,10 @@ TASK_RULES = {
                   hurdle_height=v.range_up_to(MAX_BLOCK_HEIGHT, positive=True),
                   hurdle_length=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
                   steps_per_flight=v.POSITIVE_INT, rise=v.POSITIVE,
-                  tread=v.range_up_to(MAX_BLOCK_LENGTH, positive=True)),
+                  tread=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+                  gap_width=v.range_up_to(MAX_BLOCK_LENGTH, positive=True),
+                  pit_depth=v.POSITIVE, pit_ends_episode=v.BOOLEAN,
+                  pit_penalty=v.NONNEGATIVE),
 }
 
 
@@ -336,6 +344,8 @@ def _stairs_arena(settings):
 
 
 def _mixed_arena(settings):
+  layout = _layout_args(settings)
+  shift = float(settings['shift']) if settings['layout'] == 'shifted' else 0.0
   return mixed.MixedCourse(
       num_segments=int(settings['num_segments']),
       kinds=tuple(settings['segment_kinds']),
@@ -348,7 +358,12 @@ def _mixed_arena(settings):
       steps_per_flight=int(settings['steps_per_flight']),
       rise=float(settings['rise']),
       tread=_variation(settings['tread'], 'tread'),
-      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH, **_layout_args(settings))
+      gap_width=_variation(settings['gap_width'], 'gap_width'),
+      pit_depth=float(settings['pit_depth']),
+      # Shifts move neighbouring segments apart by up to twice the shift.
+      max_spacing=_high(settings['spacing']) + 2 * shift,
+      max_first_feature=_high(settings['first_feature']) + shift,
+      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH, **layout)
 
 
 # The tasks that run over a course of features, and how their arena is built.

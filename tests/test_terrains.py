@@ -153,17 +153,19 @@ def test_the_geom_window_holds_every_feature_near_the_cheetah(task_name):
       assert round(float(centre), 6) in placed, (task_name, x, centre)
 
 
-def test_the_mixed_course_mixes_blocks_hurdles_and_flights_and_observes_each_kind():
+def test_the_mixed_course_mixes_blocks_hurdles_flights_and_pits_and_observes_each_kind():
   env = _reset('mixed')
   arena = env.task.arena
   f = arena.features
   kinds = [arena.feature_kind(i) for i in range(f.num_blocks)]
-  assert set(kinds) == {'block', 'hurdle', 'step'}
+  assert set(kinds) == {'block', 'hurdle', 'step', 'gap'}
   for i, kind in enumerate(kinds):
     if kind == 'hurdle':
       assert f.length[i] == pytest.approx(0.1) and 0.16 <= f.height[i] <= 0.46
     elif kind == 'block':
       assert 0.5 <= f.length[i] <= 1.5 and 0.2 <= f.height[i] <= 0.3
+    elif kind == 'gap':
+      assert 0.2 <= f.length[i] <= 0.7 and f.height[i] == -0.5
   # A flight: 3 steps up, 2 down, touching, 0.2 m apart in height.
   first_step = kinds.index('step')
   np.testing.assert_allclose(f.height[first_step:first_step + 5], [0.2, 0.4, 0.6, 0.4, 0.2])
@@ -171,12 +173,53 @@ def test_the_mixed_course_mixes_blocks_hurdles_and_flights_and_observes_each_kin
                              f.back[first_step:first_step + 4])
   # terrain_ahead names each feature's own kind.
   per = 3 + len(terrain.KINDS)
-  for i in (kinds.index('block'), kinds.index('hurdle'), first_step):
+  for i in (kinds.index('block'), kinds.index('hurdle'), first_step, kinds.index('gap')):
     _place(env, float(f.front[i]) - 0.5)
     ahead = env.task.terrain_ahead(env.physics)
     assert terrain.KINDS[int(np.argmax(ahead[4:1 + per]))] == kinds[i]
   only_hurdles = _reset('mixed', segment_kinds=('hurdle',)).task.arena
   assert {only_hurdles.feature_kind(i) for i in range(only_hurdles.features.num_blocks)} == {
       'hurdle'}
-  with pytest.raises(ValueError, match=r"mixed.segment_kinds=\('gap',\): expected a non-empty"):
-    hier_composer.load('mixed', segment_kinds=('gap',))
+  with pytest.raises(ValueError, match=r"mixed.segment_kinds=\('pit',\): expected a non-empty"):
+    hier_composer.load('mixed', segment_kinds=('pit',))
+
+
+def test_with_pits_the_mixed_course_stands_on_ground_boxes_above_the_pit_floor():
+  env = _reset('mixed')
+  arena = env.task.arena
+  f, boxes = arena.features, arena.layout
+  kinds = [arena.feature_kind(i) for i in range(f.num_blocks)]
+  # The boxes cover the course from behind the start to past the last
+  # feature, touching, except over the pits; each feature's box reaches
+  # down to the floor, 0.5 m below the ground.
+  assert boxes.front[0] < 0 and boxes.covering(0.0) and boxes.back[-1] > f.back[-1]
+  joins = boxes.back[:-1]
+  apart = boxes.front[1:] - joins > 1e-9
+  pits = np.array([kind == 'gap' for kind in kinds])
+  np.testing.assert_allclose(joins[apart], f.front[pits])
+  np.testing.assert_allclose(boxes.front[1:][apart], f.back[pits])
+  assert np.all(boxes.length <= 4.0 + 1e-9)
+  first_block = kinds.index('block')
+  box = boxes.starting_at_or_before(f.front[first_block]) - 1
+  assert boxes.height[box] == pytest.approx(f.height[first_block] + 0.5)
+  over_block = f.front[first_block] + f.length[first_block] / 2
+  assert arena.ground_height(over_block) == pytest.approx(f.height[first_block])
+  over_pit = f.front[kinds.index('gap')] + f.length[kinds.index('gap')] / 2
+  assert arena.ground_height(over_pit) == -0.5
+  assert arena.ground_height(f.front[0] - 1.0) == 0.0
+  # A cheetah dropped over a wide pit touches its floor: counted, and the
+  # episode ends (the default, as on `gaps`).
+  env = _reset('mixed', gap_width=(1.5, 1.5))
+  f = env.task.arena.features
+  i = [env.task.arena.feature_kind(i) for i in range(f.num_blocks)].index('gap')
+  _place(env, f.front[i] + f.length[i] / 2)
+  for _ in range(20):
+    timestep = env.step(np.zeros(6))
+    if timestep.last():
+      break
+  assert timestep.last() and timestep.discount == 0.0
+  assert env.episode_metrics()['fell_in_gap']
+  # Without pits, the floor plane is the ground: no ground boxes.
+  no_pits = _reset('mixed', segment_kinds=('block', 'hurdle', 'stairs')).task.arena
+  assert no_pits.layout is no_pits.features
+  assert no_pits.ground_height(no_pits.features.front[0] - 1.0) == 0.0

@@ -10,7 +10,10 @@ Unused blocks are parked far behind the start, invisible and collision-free.
 
 The blocks are also the course's features, what a task observes ahead and
 counts as cleared (`features`); arenas whose features are not their geoms
-(the pits between the platforms of `Gaps`) override it, and `ground_height`.
+(the pits between the platforms of `Gaps`) set them apart in `set_layout`.
+An arena whose boxes stand on a floor below z = 0 (`base_z` < 0) has pits:
+the floor is their bottom, and a contact with it is what a task counts as a
+fall into one (`touches_pit_floor`).
 """
 
 import bisect
@@ -118,7 +121,9 @@ class BlockCourse(Floor):
       pool compiled into the model unless `window` is set.
     max_height, max_length: the pool's compiled size; draws above it are an
       error.
-    base_z: height of the blocks' bottom faces (and of the floor plane).
+    base_z: height of the blocks' bottom faces (and of the floor plane); below
+      0, the floor is a pit floor (a block of height h then tops out at
+      base_z + h).
     window: if set, only this many geoms are compiled, and they hold the
       blocks from `behind` metres behind the walker onwards, moved along as
       it advances (`follow`): MuJoCo's step costs grow with the number of
@@ -164,7 +169,19 @@ class BlockCourse(Floor):
           size=(max_length / 2, width / 2, max_height / 2),
           pos=(0.0, 0.0, max_height / 2), rgba=_BLOCK_RGBA,
           contype=1, conaffinity=1))
-    self._layout = Layout(np.zeros(0), np.zeros(0), np.zeros(0))
+    self._layout = self._features = Layout(np.zeros(0), np.zeros(0), np.zeros(0))
+    self._pit_floor_touches = None
+    if self._base_z < 0:
+      # Counts the floor's contacts inside mj_step, cheaper than a scan of
+      # the contact list from Python on every control step.
+      self._pit_floor_touches = self._mjcf_root.sensor.add(
+          'contact', name='pit_floor_touches', geom1=self.ground_geom, num=1, data='found')
+
+  def after_compile(self, physics, random_state):
+    super().after_compile(physics, random_state)
+    if self._pit_floor_touches is not None:
+      sensor_id = int(physics.bind(self._pit_floor_touches).element_id)
+      self._touches_address = int(physics.model.sensor_adr[sensor_id])
 
   @property
   def block_geoms(self):
@@ -177,8 +194,9 @@ class BlockCourse(Floor):
 
   @property
   def features(self):
-    """What a task observes ahead and counts as cleared: the blocks."""
-    return self._layout
+    """What a task observes ahead and counts as cleared: the blocks, unless
+    `set_layout` sets other features apart (a course with pits)."""
+    return self._features
 
   def feature_kind(self, i):
     """The kind (of `tasks.terrain.KINDS`) of this episode's feature i: one
@@ -187,14 +205,19 @@ class BlockCourse(Floor):
     return self.FEATURE_KIND
 
   def touches_pit_floor(self, physics):
-    """Whether the walker touches the floor of a pit: never, without pits."""
-    del physics
-    return False
+    """Whether anything (the walker: the blocks are static) touches the
+    floor of a pit; never without pits."""
+    if self._pit_floor_touches is None:
+      return False
+    return physics.data.sensordata[self._touches_address] > 0
 
   def ground_height(self, x):
-    """Height of the ground at x: the top of the highest block over it."""
+    """Height of the ground at x: the top of the highest block over it, else
+    the floor (0, or a pit's bottom)."""
     covering = self._layout.covering(x)
-    return max(self._layout.entry(j)[1] for j in covering) if covering else 0.0
+    if not covering:
+      return self._base_z
+    return self._base_z + max(self._layout.entry(j)[1] for j in covering)
 
   def base_random_state(self, random_state):
     """Where the base layout is drawn from: the fixed layout seed's own
@@ -243,7 +266,7 @@ class BlockCourse(Floor):
     n = layout.num_blocks
     if n > self._max_blocks:
       raise ValueError(f'layout has {n} blocks: expected at most {self._max_blocks}')
-    self._layout = layout
+    self._layout = self._features = layout
     self._window_start = 0
     self._place_pool(physics)
 

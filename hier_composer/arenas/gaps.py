@@ -43,36 +43,11 @@ class Gaps(BlockCourse):
                            shift=shift)
     self._pit_depth = float(pit_depth)
     self._start_back = float(start_back)
-    self._features = Layout(np.zeros(0), np.zeros(0), np.zeros(0))
     super()._build(num_blocks=num_platforms + 1, layout_seed=layout_seed,
                    min_spacing=min_gap, max_blocks=num_platforms + 1,
                    max_height=self._pit_depth,
                    max_length=max(max_platform_length, start_back + max_first_gap),
                    width=width, base_z=-self._pit_depth, window=window, name=name)
-    # Counts the floor's contacts inside mj_step, cheaper than a scan of
-    # the contact list from Python on every control step.
-    self._pit_floor_touches = self._mjcf_root.sensor.add(
-        'contact', name='pit_floor_touches', geom1=self.ground_geom, num=1, data='found')
-
-  @property
-  def features(self):
-    """The pits: from a platform's back face to the next one's front, at
-    the floor's height below the platforms."""
-    return self._features
-
-  def after_compile(self, physics, random_state):
-    super().after_compile(physics, random_state)
-    sensor_id = int(physics.bind(self._pit_floor_touches).element_id)
-    self._touches_address = int(physics.model.sensor_adr[sensor_id])
-
-  def touches_pit_floor(self, physics):
-    """Whether anything (the cheetah: the platforms are static) touches
-    the pits' floor."""
-    return physics.data.sensordata[self._touches_address] > 0
-
-  def ground_height(self, x):
-    """0 on a platform, -pit_depth over a pit (and behind the start)."""
-    return 0.0 if self.layout.covering(x) else -self._pit_depth
 
   def draw_layout(self, random_state):
     base_random_state = self.base_random_state(random_state)
@@ -91,6 +66,8 @@ class Gaps(BlockCourse):
     return Layout(front=front, length=length, height=np.full(n + 1, self._pit_depth))
 
   def set_layout(self, physics, layout):
+    """Places the platforms; the features are the pits between them, from a
+    platform's back face to the next one's front, at the floor's height."""
     super().set_layout(physics, layout)
     pit_front = layout.back[:-1]
     self._features = Layout(front=pit_front, length=layout.front[1:] - pit_front,

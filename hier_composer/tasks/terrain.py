@@ -14,7 +14,7 @@ beside it:
   `max_obstacle_distance` and the rest 0;
 - two rewards: `dense`, the report's v_x - 0.1|u|^2, and `sparse`, bisk's
   +1 per feature cleared (each counted once);
-- pits: on an arena with a pit floor (`Gaps`), touching it counts as
+- pits: on an arena with a pit floor (`Gaps`, a mixed course with pits), touching it counts as
   `fell_in_gap` and, if `pit_ends_episode`, ends the episode with reward
   -`pit_penalty` for that step;
 - the course's metrics under the terrain's names: features cleared, stuck
