@@ -274,6 +274,12 @@ def check_settings(task_name, settings, prefix=None):
     raise v.ConfigError(
         f"{prefix}.control_timestep={merged['control_timestep']!r}: expected a whole "
         f"multiple of physics_timestep ({merged['physics_timestep']!r})")
+  if task_name == 'mixed' and 'stairs' in merged['segment_kinds']:
+    top = merged['rise'] * merged['steps_per_flight']
+    if top > MAX_BLOCK_HEIGHT:  # a flight's top step is a box of the pool
+      raise v.ConfigError(
+          f"{prefix}.steps_per_flight={merged['steps_per_flight']!r}: expected a flight's "
+          f"top (rise {merged['rise']!r} x steps_per_flight) at most {MAX_BLOCK_HEIGHT} m")
   if merged['start_state_probability'] > 0 and not merged['start_states']:
     raise v.ConfigError(
         f"{prefix}.start_state_probability={merged['start_state_probability']!r}: "

@@ -219,6 +219,24 @@ def test_with_pits_the_mixed_course_stands_on_ground_boxes_above_the_pit_floor()
       break
   assert timestep.last() and timestep.discount == 0.0
   assert env.episode_metrics()['fell_in_gap']
+  # A course drawn and placed by hand keeps its features; with no segments
+  # the start still stands on ground.
+  env = _reset('mixed', layout='random')
+  arena, before = env.task.arena, env.task.arena.features
+  boxes = arena.draw_layout(np.random.RandomState(7))
+  arena.set_layout(env.physics, boxes)
+  f = arena.features
+  assert f is not before and f.num_blocks < boxes.num_blocks
+  assert 'gap' in [arena.feature_kind(i) for i in range(f.num_blocks)]
+  _place(env, float(f.front[-2]) - 0.5)
+  assert env.task.terrain_ahead(env.physics)[1] == pytest.approx(0.5)
+  empty = _reset('mixed', num_segments=0)
+  assert empty.task.arena.features.num_blocks == 0
+  assert empty.task.arena.ground_height(0.0) == 0.0
+  assert not any(empty.step(np.zeros(6)).last() for _ in range(20))
+  assert not empty.episode_metrics()['fell_in_gap']
+  with pytest.raises(ValueError, match=r"mixed.steps_per_flight=6: expected a flight's top"):
+    hier_composer.load('mixed', steps_per_flight=6)
   # Without pits, the floor plane is the ground: no ground boxes.
   no_pits = _reset('mixed', segment_kinds=('block', 'hurdle', 'stairs')).task.arena
   assert no_pits.layout is no_pits.features

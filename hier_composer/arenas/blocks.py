@@ -226,8 +226,12 @@ class BlockCourse(Floor):
     return (np.random.RandomState(self._layout_seed)
             if self._layout_seed is not None else random_state)
 
-  def check_sizes(self, height, length):
-    for label, values, limit in (('height', height, self._max_height),
+  def check_sizes(self, height, length, max_height=None):
+    """Raises a ValueError unless every size fits the compiled pool (heights
+    at most `max_height` if given: an arena whose boxes stand below z = 0
+    checks its features' heights above the ground)."""
+    max_height = self._max_height if max_height is None else max_height
+    for label, values, limit in (('height', height, max_height),
                                  ('length', length, self._max_length)):
       if np.any(values <= 0) or np.any(values > limit):
         raise ValueError(f'block {label} drawn as {values.min():.3g}..'

@@ -71,9 +71,15 @@ class MixedCourse(BlockCourse):
                           shift=shift)
     self._steps_per_flight = int(steps_per_flight)
     self._rise = float(rise)
+    if 'gap' in self._kinds:
+      for label, value in (('pit_depth', pit_depth), ('min_spacing', min_spacing)):
+        if not value > 0:  # a pit needs a floor below, and ground between pits
+          raise ValueError(f'{label}={value!r}: expected > 0 on a course with pits')
     self._pit_depth = float(pit_depth) if 'gap' in self._kinds else 0.0
     self._start_back = float(start_back)
+    self._feature_max_height = float(max_height)
     self._entry_kinds = []
+    self._drawn = None  # (boxes, features, kinds) of the last draw_layout
     most = num_segments * (2 * self._steps_per_flight - 1 if 'stairs' in kinds else 1)
     if self._pit_depth:  # ground boxes: each stretch of flat ground in pieces
       longest = max(float(max_spacing), self._start_back + float(max_first_feature))
@@ -87,17 +93,24 @@ class MixedCourse(BlockCourse):
     """The kind (of `tasks.terrain.KINDS`) of this episode's feature i."""
     return self._entry_kinds[i]
 
-  def regenerate(self, physics, random_state):
-    """Draws this episode's course and places its boxes; its features are
-    the blocks, hurdles, steps and pits drawn with them."""
-    boxes, features, kinds = self._draw(random_state)
-    self.set_layout(physics, boxes)
-    self._features, self._entry_kinds = features, kinds
-
   def draw_layout(self, random_state):
     """The boxes of a course drawn from `random_state`: the features' and,
-    with pits, the ground's."""
-    return self._draw(random_state)[0]
+    with pits, the ground's. Its features and their kinds are kept for
+    `set_layout`."""
+    boxes, features, kinds = self._draw(random_state)
+    self._drawn = boxes, features, kinds
+    return boxes
+
+  def set_layout(self, physics, layout):
+    """Places the boxes of `layout`. The features are those drawn with it by
+    `draw_layout`; for any other layout, its boxes, as blocks (heights from
+    the floor, which is the pits' bottom on a course with pits)."""
+    super().set_layout(physics, layout)
+    if self._drawn is not None and self._drawn[0] is layout:
+      _, self._features, self._entry_kinds = self._drawn
+    else:
+      self._entry_kinds = ['block'] * layout.num_blocks
+    self._drawn = None
 
   def _draw(self, random_state):
     """(boxes, features, each feature's kind) of one course, drawn a kind at
@@ -131,14 +144,11 @@ class MixedCourse(BlockCourse):
         length[entries] = per_block(params[f'{name}_length'], number, base_random_state)
         height[entries] = per_block(params[f'{name}_height'], number, base_random_state)
     entry_kinds = [_FEATURE_KIND[name] for name in entry_kind.tolist()]
-    if n == 0:
-      empty = Layout(front=np.zeros(0), length=np.zeros(0), height=np.zeros(0))
-      return empty, empty, []
     solid = entry_kind != 'gap'
-    self.check_sizes(height[solid] + self._pit_depth, length)
+    self.check_sizes(height[solid], length, max_height=self._feature_max_height)
     segment_length = np.bincount(segment, weights=length, minlength=n)
     segment_front = first + np.concatenate(
-        [[0.0], np.cumsum(segment_length[:-1] + np.maximum(spacing[1:], 0.0))])
+        [[0.0], np.cumsum(segment_length[:-1] + np.maximum(spacing[1:], 0.0))])[:n]
     segment_front = keep_apart(segment_front + per_block(params['shift'], n, random_state),
                                segment_length, self._min_spacing)
     before = np.cumsum(length) - length  # entries' length before each entry
@@ -151,7 +161,8 @@ class MixedCourse(BlockCourse):
     # ground between segments (and around the course) in pieces.
     segment_back = segment_front + segment_length
     starts = np.concatenate([[-self._start_back], segment_back])
-    ends = np.concatenate([segment_front, [segment_back[-1] + self._start_back]])
+    last_back = segment_back[-1] if n else 0.0  # the start line, without segments
+    ends = np.concatenate([segment_front, [last_back + self._start_back]])
     pieces = np.ceil((ends - starts) / self._max_length - 1e-9).astype(int)
     ground_length = np.repeat((ends - starts) / pieces, pieces)
     piece = np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces)
