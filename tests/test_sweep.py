@@ -145,10 +145,16 @@ def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain, monkey
     monkeypatch.setattr(factory, 'resolve_path', lambda path: os.path.join(
         ROOT, 'checkpoints', 'rough', 'run_rough.pt') if path == COURSE_BASELINE else path)
   configs = {name: sweep.build_config(spec, a) for name, a in sweep.expand(spec)}
-  extra = 5 if terrain == 'hurdles' else 0  # plain DDPG's runs made before TD3's arms
-  assert len(configs) == 30 + extra and all(
-      c.task.name == terrain and c.task.layout == 'train' and c.total_steps == 200_000
-      for c in configs.values())
+  # Hurdles: plain DDPG's runs (made before TD3's arms), and the frozen
+  # meta-controller trained on random layouts.
+  extra = 10 if terrain == 'hurdles' else 0
+  random_arm = {n: c for n, c in configs.items() if n.startswith('arm=meta_rough_random-')}
+  assert len(configs) == 30 + extra and len(random_arm) == extra // 2 and all(
+      c.task.name == terrain and c.task.layout == ('random' if n in random_arm else 'train')
+      and c.total_steps == 200_000 for n, c in configs.items())
+  for c in random_arm.values():
+    assert c.agent.name == 'dqn_meta' and not c.agent.finetune.enabled
+    assert c.agent.option_paths == configs['arm=meta_rough-seed=0'].agent.option_paths
   finetune = configs['arm=meta_rough_finetune-seed=3']
   assert finetune.agent.name == 'dqn_meta' and finetune.agent.finetune.enabled
   assert finetune.agent.finetune.compile_update and finetune.seed == 3

@@ -66,7 +66,11 @@ def adaptation(terrain, total_steps=200_000, eval_every=10_000, extra_arms=()):
   TD3's switches from scratch; the course's TD3 baseline fine-tuned on the
   terrain (it reads the course's observations only). `extra_arms` adds
   arms after these: 'ddpg', plain DDPG from scratch (its runs on hurdles
-  predate the compiled update, so it keeps the eager one). The arms that
+  predate the compiled update, so it keeps the eager one);
+  'meta_rough_random', the frozen meta-controller over the default library
+  trained on `random` layouts (a new course each episode) instead of the
+  fixed one, to tell whether its return on layouts not trained on is lost
+  to the layout it learned or to the terrain. The arms that
   make DDPG updates compile them (`compile_update`: the same updates, about
   10% faster here)."""
   meta = lambda library, finetune: {'agent': 'dqn_meta', 'overrides': {'agent': {
@@ -74,6 +78,8 @@ def adaptation(terrain, total_steps=200_000, eval_every=10_000, extra_arms=()):
       'finetune': {'enabled': True, 'compile_update': True} if finetune else {'enabled': False}}}}
   arms = {
       'meta_rough': meta(ROUGH_600K_LIBRARY, False),
+      'meta_rough_random': {'agent': 'dqn_meta', 'overrides': dict(
+          meta(ROUGH_600K_LIBRARY, False)['overrides'], task={'layout': 'random'})},
       'meta_report': meta(REPORT_LIBRARY, False),
       'meta_rough_finetune': meta(ROUGH_600K_LIBRARY, True),
       'meta_report_finetune': meta(REPORT_LIBRARY, True),
