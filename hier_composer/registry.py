@@ -300,11 +300,16 @@ def _high(value):
   return float(np.max(value))
 
 
+def _layout_shift(settings):
+  """The most a feature moves per episode: `shift` on shifted layouts."""
+  return float(settings['shift']) if settings['layout'] == 'shifted' else 0.0
+
+
 def _layout_args(settings):
   """The layout keywords every course arena takes (and the geom window of
   the terrains')."""
   layout = settings['layout']
-  shift = float(settings['shift']) if layout == 'shifted' else 0.0
+  shift = _layout_shift(settings)
   args = dict(shift=distributions.Uniform(-shift, shift) if shift else 0.0,
               layout_seed=None if layout == 'random' else settings['train_layout_seed'])
   if 'geom_window' in settings:
@@ -350,8 +355,7 @@ def _stairs_arena(settings):
 
 
 def _mixed_arena(settings):
-  layout = _layout_args(settings)
-  shift = float(settings['shift']) if settings['layout'] == 'shifted' else 0.0
+  shift = _layout_shift(settings)
   return mixed.MixedCourse(
       num_segments=int(settings['num_segments']),
       kinds=tuple(settings['segment_kinds']),
@@ -369,7 +373,7 @@ def _mixed_arena(settings):
       # Shifts move neighbouring segments apart by up to twice the shift.
       max_spacing=_high(settings['spacing']) + 2 * shift,
       max_first_feature=_high(settings['first_feature']) + shift,
-      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH, **layout)
+      max_height=MAX_BLOCK_HEIGHT, max_length=MAX_BLOCK_LENGTH, **_layout_args(settings))
 
 
 # The tasks that run over a course of features, and how their arena is built.
