@@ -1,5 +1,7 @@
 """The checkpoint format: atomic, weights-only, checked on load."""
 
+import hashlib
+import json
 import os
 
 import pytest
@@ -57,3 +59,20 @@ def test_a_failed_write_keeps_the_previous_checkpoint(tmp_path):
     checkpoint.save(path, {'agent': 'dqn', 'bad': lambda: None})
   assert checkpoint.load(path)['progress']['step'] == 5
   assert os.listdir(tmp_path) == ['c.pt']
+
+
+SHIPPED = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'checkpoints')
+
+
+@pytest.mark.parametrize('card_path', sorted(
+    os.path.join(folder, name) for folder, _, names in os.walk(SHIPPED)
+    for name in names if name.endswith('.json')))
+def test_every_shipped_checkpoint_is_the_one_its_card_describes(card_path):
+  with open(card_path) as f:
+    card = json.load(f)
+  path = os.path.join(os.path.dirname(card_path), card['checkpoint'])
+  with open(path, 'rb') as f:
+    assert hashlib.sha256(f.read()).hexdigest() == card['sha256'], f'{path} is not its card\'s'
+  payload = checkpoint.load(path, agent=card['agent'])
+  assert payload['progress']['step'] == card['env_steps']
+  assert 'replay' not in payload['state'], f'{path} ships its replay buffer'
