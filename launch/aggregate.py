@@ -18,6 +18,9 @@ happen: near a block (or a terrain's feature), at a switch of option,
 with the base rates and the options' usage, and the seconds spent before
 and on blocks) and <out>_curves.png (evaluation return vs env steps,
 mean over seeds with a 95% bootstrap band).
+With --targets=METHOD it writes only the adaptation benchmark's targets
+instead, one row per terrain (each --dir one terrain's sweep) and
+meta-controller method, against METHOD learning from scratch.
 
 A method is an agent, its variant (fine-tuned or interruptible options,
 see method_name) and the layout it was trained on; the evaluation layouts are the run's
@@ -502,6 +505,74 @@ def speedup_table(groups, at_step, count_pretraining=False):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
+def censored_median(values):
+  """The median of env steps where None is a run that never reached the
+  return (ranked beyond every run that did); None when the median falls on
+  such a run, i.e. it lies beyond the runs' last evaluation."""
+  ranked = sorted(values, key=lambda v: (v is None, v or 0))
+  middle = ranked[(len(ranked) - 1) // 2:len(ranked) // 2 + 1]
+  return None if None in middle else float(np.mean(middle))
+
+
+TARGET_LAYOUTS = ('shifted', 'train@1', 'train@2')
+
+
+def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
+  """The adaptation benchmark's two targets, one row per meta-controller
+  method and terrain (each of `sweep_dirs` one terrain's sweep): its mean
+  evaluation return at `at_step` env steps of its own, the env steps the
+  `scratch` method's runs took to first reach it (their median, a run that
+  never does counted as beyond its last evaluation, so unreached runs are
+  not dropped), that as a multiple of `at_step` against `speedup`, and its
+  100-episode return on each of TARGET_LAYOUTS as a share of its return on
+  `train` against `retention`."""
+  lines = [f'| terrain | method | runs | return at {at_step:,} | {scratch}: env steps to '
+           f'it (runs reaching it) | x {at_step:,} | >= {speedup:g}x | return on train | '
+           + ' | '.join(f'{layout} (share of train)' for layout in TARGET_LAYOUTS)
+           + f' | >= {retention:.0%} on all |', '|---' * (9 + len(TARGET_LAYOUTS)) + '|']
+  for sweep_dir in sweep_dirs:
+    groups = collect(sweep_dir)
+    by_method = _runs_by_method(groups)
+    if scratch not in by_method:
+      raise ValueError(f'{sweep_dir}: no finished runs of {scratch!r}; methods: '
+                       f'{sorted(by_method)}')
+    with open(os.path.join(by_method[scratch][0], 'run.json')) as f:
+      terrain = json.load(f).get('task') or os.path.basename(os.path.normpath(sweep_dir))
+    scratch_curves = require_evaluations(read_curves(by_method[scratch]))
+    rows = {key: summarize_group(runs) for key, runs in groups.items()}
+    for method in sorted(by_method):
+      if not method.startswith('dqn_meta') or (method, 'train') not in rows:
+        continue
+      curves = read_curves(by_method[method])
+      values = [v for v in (return_at(c, at_step) for c in curves.values()) if v is not None]
+      if not values:
+        continue
+      target = float(np.mean(values))
+      steps = [env_steps_to_reach(c, target) for c in scratch_curves.values()]
+      reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
+      median = censored_median(steps)
+      if median is None:
+        beyond = min(c[0][-1] for c, s in zip(scratch_curves.values(), steps) if s is None)
+        cells = [f'beyond {beyond:,.0f} {reached}', f'> {beyond / at_step:.1f}x',
+                 'yes' if beyond / at_step >= speedup else 'not yet known']
+      else:
+        cells = [f'{median:,.0f} {reached}', f'{median / at_step:.1f}x',
+                 'yes' if median / at_step >= speedup else 'no']
+      on_train = rows[(method, 'train')]['return_mean']
+      shares = []
+      for layout in TARGET_LAYOUTS:
+        other = rows.get((method, layout))
+        shares.append(other['return_mean'] / on_train if other and on_train > 0 else None)
+      cells.append(f'{on_train:.1f}')
+      cells += [f"{rows[(method, l)]['return_mean']:.1f} ({s:.0%})" if s is not None
+                else '-' for l, s in zip(TARGET_LAYOUTS, shares)]
+      cells.append('-' if None in shares else
+                   'yes' if min(shares) >= retention else 'no')
+      lines.append(f'| {terrain} | {method} | {len(by_method[method])} | '
+                   f'{target:.1f} ({len(values)}/{len(curves)}) | ' + ' | '.join(cells) + ' |')
+  return '\n'.join(lines) + '\n'
+
+
 def _trained_on(method):
   suffix = method.rfind(' (trained on ')
   return method[suffix:] if suffix >= 0 else ''
@@ -681,7 +752,20 @@ def main():
                       'env steps)')
   parser.add_argument('--archive', help='also copy the runs\' small files to '
                       '<archive>/<sweep folder name>/')
+  parser.add_argument('--targets', metavar='METHOD',
+                      help='write only the adaptation targets\' table instead: each --dir '
+                      'is one terrain\'s sweep, every meta-controller method there against '
+                      'this from-scratch method, e.g. "ddpg+td3 (trained on train)"; '
+                      '--speedup_at gives the env steps (default 50000)')
   args = parser.parse_args()
+  if args.targets:
+    try:
+      targets = targets_table(args.dir, args.targets, args.speedup_at or 50_000)
+    except ValueError as e:
+      parser.exit(2, f'error: {e}\n')
+    run_folder.write_text(f'{args.out}.md', targets)
+    print(targets)
+    return
   if args.speedup_at and not args.adaptation:
     parser.error('--speedup_at: expected with --adaptation')
   numbers = {}

@@ -355,3 +355,47 @@ def test_summary_table_gives_flips_with_an_interval_and_against_the_baseline(tmp
   assert baseline_row.endswith('| 0.30 [0.20, 0.40] |  | 0.50 |')
   # Of the 4 (baseline, meta) pairs, the meta run flips less in 3: 0.1 < 0.2, 0.4 and 0.3 < 0.4.
   assert '| 0.20 [0.10, 0.30] | 0.75 [' in meta_row
+
+
+def test_censored_median_ranks_unreached_runs_beyond_the_others():
+  assert aggregate.censored_median([150_000, None, 140_000]) == 150_000
+  assert aggregate.censored_median([100_000, 200_000]) == 150_000
+  assert aggregate.censored_median([100_000, None]) is None
+  assert aggregate.censored_median([None, None, 50_000]) is None
+
+
+def test_targets_table_counts_unreached_runs_and_shares_of_the_train_return(tmp_path):
+  for terrain, scratch_rows in (('hurdles', [[(50_000, 0), (150_000, 600), (200_000, 900)],
+                                             [(50_000, 0), (200_000, 100)],
+                                             [(50_000, 0), (100_000, 500), (200_000, 900)]]),
+                                ('gaps', [[(50_000, 0), (100_000, 550), (200_000, 900)]])):
+    sweep = tmp_path / terrain
+    _fake_run(sweep, 'm0', 'dqn_meta', 'train',
+              {'train': [100, 100], 'shifted': [95, 95], 'train@1': [80, 80], 'train@2': [90, 100]})
+    _eval_csv(sweep / 'm0', [(10_000, 400), (50_000, 500), (200_000, 600)])
+    for i, rows in enumerate(scratch_rows):
+      _fake_run(sweep, f'd{i}', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+      _eval_csv(sweep / f'd{i}', rows)
+  lines = aggregate.targets_table([tmp_path / 'hurdles', tmp_path / 'gaps'],
+                                  'ddpg (trained on train)', 50_000).splitlines()
+  assert len(lines) == 4
+  # Hurdles: 500 at 50k; the from-scratch runs reach it at 100k, 150k and
+  # never: the median is 150k, 3.0x. Gaps: 100k, 2.0x.
+  assert lines[2] == ('| hurdles | dqn_meta (trained on train) | 1 | 500.0 (1/1) | 150,000 (2/3) | '
+                      '3.0x | yes | 100.0 | 95.0 (95%) | 80.0 (80%) | 95.0 (95%) | no |')
+  assert lines[3].startswith('| gaps | dqn_meta (trained on train) | 1 | 500.0 (1/1) | '
+                             '100,000 (1/1) | 2.0x | no |')
+  with pytest.raises(ValueError, match="no finished runs of 'td3'"):
+    aggregate.targets_table([tmp_path / 'gaps'], 'td3', 50_000)
+
+
+def test_targets_table_says_beyond_when_most_runs_never_reach_the_return(tmp_path):
+  _fake_run(tmp_path, 'm0', 'dqn_meta', 'train', {'train': [100]})
+  _eval_csv(tmp_path / 'm0', [(50_000, 500)])
+  for i, rows in enumerate([[(50_000, 0), (200_000, 100)], [(50_000, 0), (120_000, 100)]]):
+    _fake_run(tmp_path, f'd{i}', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+    _eval_csv(tmp_path / f'd{i}', rows)
+  row = aggregate.targets_table([tmp_path], 'ddpg (trained on train)', 50_000).splitlines()[2]
+  # Neither run reaches 500; the earlier one stopped at 120k: beyond 2.4x is
+  # not yet beyond 3x.
+  assert '| beyond 120,000 (0/2) | > 2.4x | not yet known | 100.0 | - | - | - | - |' in row
