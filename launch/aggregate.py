@@ -505,13 +505,15 @@ def speedup_table(groups, at_step, count_pretraining=False):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
-def censored_median(values):
-  """The median of env steps where None is a run that never reached the
-  return (ranked beyond every run that did); None when the median falls on
-  such a run, i.e. it lies beyond the runs' last evaluation."""
-  ranked = sorted(values, key=lambda v: (v is None, v or 0))
-  middle = ranked[(len(ranked) - 1) // 2:len(ranked) // 2 + 1]
-  return None if None in middle else float(np.mean(middle))
+def median_bounds(reached, last_steps):
+  """Bounds on the median env steps to a return over runs where some never
+  reached it: `reached` holds each run's env steps, or None for a run that
+  did not within its evaluations, which ended at its `last_steps`. Such a
+  run took more than its last step, maybe much more: the low bound puts
+  it there, the high bound at infinity. Equal bounds are the median."""
+  low = np.median([s if s is not None else last for s, last in zip(reached, last_steps)])
+  high = np.median([s if s is not None else np.inf for s in reached])
+  return float(low), float(high)
 
 
 TARGET_LAYOUTS = ('shifted', 'train@1', 'train@2')
@@ -521,9 +523,8 @@ def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
   """The adaptation benchmark's two targets, one row per meta-controller
   method and terrain (each of `sweep_dirs` one terrain's sweep): its mean
   evaluation return at `at_step` env steps of its own, the env steps the
-  `scratch` method's runs took to first reach it (their median, a run that
-  never does counted as beyond its last evaluation, so unreached runs are
-  not dropped), that as a multiple of `at_step` against `speedup`, and its
+  `scratch` method's runs took to first reach it (their median, bounded
+  where some runs never do: median_bounds; unreached runs are not dropped), that as a multiple of `at_step` against `speedup`, and its
   100-episode return on each of TARGET_LAYOUTS as a share of its return on
   `train` against `retention`."""
   lines = [f'| terrain | method | runs | return at {at_step:,} | {scratch}: env steps to '
@@ -540,24 +541,26 @@ def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
       terrain = json.load(f).get('task') or os.path.basename(os.path.normpath(sweep_dir))
     scratch_curves = require_evaluations(read_curves(by_method[scratch]))
     rows = {key: summarize_group(runs) for key, runs in groups.items()}
-    for method in sorted(by_method):
-      if not method.startswith('dqn_meta') or (method, 'train') not in rows:
-        continue
+    for method in sorted(m for m in by_method if m.startswith('dqn_meta')):
       curves = read_curves(by_method[method])
       values = [v for v in (return_at(c, at_step) for c in curves.values()) if v is not None]
-      if not values:
+      if (method, 'train') not in rows or not values:
+        print(f'{sweep_dir}: {method} left out of the targets (no evaluation on train, or '
+              f'none during training at {at_step:,} env steps)', file=sys.stderr)
         continue
       target = float(np.mean(values))
       steps = [env_steps_to_reach(c, target) for c in scratch_curves.values()]
       reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
-      median = censored_median(steps)
-      if median is None:
-        beyond = min(c[0][-1] for c, s in zip(scratch_curves.values(), steps) if s is None)
-        cells = [f'beyond {beyond:,.0f} {reached}', f'> {beyond / at_step:.1f}x',
-                 'yes' if beyond / at_step >= speedup else 'not yet known']
+      low, high = median_bounds(steps, [c[0][-1] for c in scratch_curves.values()])
+      if low == high:
+        cells = [f'{low:,.0f} {reached}', f'{low / at_step:.1f}x']
+      elif high == np.inf:
+        cells = [f'beyond {low:,.0f} {reached}', f'> {low / at_step:.1f}x']
       else:
-        cells = [f'{median:,.0f} {reached}', f'{median / at_step:.1f}x',
-                 'yes' if median / at_step >= speedup else 'no']
+        cells = [f'{low:,.0f}-{high:,.0f} {reached}',
+                 f'{low / at_step:.1f}-{high / at_step:.1f}x']
+      cells.append('yes' if low / at_step >= speedup else
+                   'no' if high / at_step < speedup else 'not yet known')
       on_train = rows[(method, 'train')]['return_mean']
       shares = []
       for layout in TARGET_LAYOUTS:

@@ -357,11 +357,16 @@ def test_summary_table_gives_flips_with_an_interval_and_against_the_baseline(tmp
   assert '| 0.20 [0.10, 0.30] | 0.75 [' in meta_row
 
 
-def test_censored_median_ranks_unreached_runs_beyond_the_others():
-  assert aggregate.censored_median([150_000, None, 140_000]) == 150_000
-  assert aggregate.censored_median([100_000, 200_000]) == 150_000
-  assert aggregate.censored_median([100_000, None]) is None
-  assert aggregate.censored_median([None, None, 50_000]) is None
+def test_median_bounds_place_unreached_runs_between_their_last_step_and_infinity():
+  last = [200_000] * 3
+  # Every run that matters for the median reached it: the bounds meet.
+  assert aggregate.median_bounds([150_000, None, 140_000], last) == (150_000, 150_000)
+  assert aggregate.median_bounds([100_000, 200_000], last[:2]) == (150_000, 150_000)
+  # One of two middle runs never reached it: only a low bound.
+  assert aggregate.median_bounds([60_000, None], last[:2]) == (130_000, float('inf'))
+  # A run that stopped unreached at 60k may yet have taken less than the others.
+  assert aggregate.median_bounds([100_000, 150_000, None], [200_000, 200_000, 60_000]) == (
+      100_000, 150_000)
 
 
 def test_targets_table_counts_unreached_runs_and_shares_of_the_train_return(tmp_path):
@@ -383,19 +388,39 @@ def test_targets_table_counts_unreached_runs_and_shares_of_the_train_return(tmp_
   # never: the median is 150k, 3.0x. Gaps: 100k, 2.0x.
   assert lines[2] == ('| hurdles | dqn_meta (trained on train) | 1 | 500.0 (1/1) | 150,000 (2/3) | '
                       '3.0x | yes | 100.0 | 95.0 (95%) | 80.0 (80%) | 95.0 (95%) | no |')
-  assert lines[3].startswith('| gaps | dqn_meta (trained on train) | 1 | 500.0 (1/1) | '
-                             '100,000 (1/1) | 2.0x | no |')
+  assert lines[3] == ('| gaps | dqn_meta (trained on train) | 1 | 500.0 (1/1) | 100,000 (1/1) | '
+                      '2.0x | no | 100.0 | 95.0 (95%) | 80.0 (80%) | 95.0 (95%) | no |')
   with pytest.raises(ValueError, match="no finished runs of 'td3'"):
     aggregate.targets_table([tmp_path / 'gaps'], 'td3', 50_000)
 
 
-def test_targets_table_says_beyond_when_most_runs_never_reach_the_return(tmp_path):
-  _fake_run(tmp_path, 'm0', 'dqn_meta', 'train', {'train': [100]})
-  _eval_csv(tmp_path / 'm0', [(50_000, 500)])
-  for i, rows in enumerate([[(50_000, 0), (200_000, 100)], [(50_000, 0), (120_000, 100)]]):
-    _fake_run(tmp_path, f'd{i}', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
-    _eval_csv(tmp_path / f'd{i}', rows)
-  row = aggregate.targets_table([tmp_path], 'ddpg (trained on train)', 50_000).splitlines()[2]
-  # Neither run reaches 500; the earlier one stopped at 120k: beyond 2.4x is
-  # not yet beyond 3x.
-  assert '| beyond 120,000 (0/2) | > 2.4x | not yet known | 100.0 | - | - | - | - |' in row
+def test_targets_table_says_beyond_or_between_when_runs_never_reach_the_return(tmp_path):
+  sweeps = {'beyond': [[(50_000, 0), (100_000, 600)], [(50_000, 0), (120_000, 100)]],
+            'between': [[(50_000, 0), (100_000, 600)], [(50_000, 0), (200_000, 600)],
+                        [(50_000, 0), (60_000, 100)]],
+            'settled': [[(50_000, 0), (160_000, 600)], [(50_000, 0), (170_000, 100)]]}
+  for name, runs in sweeps.items():
+    sweep = tmp_path / name
+    _fake_run(sweep, 'm0', 'dqn_meta', 'train', {'train': [0]})
+    _eval_csv(sweep / 'm0', [(50_000, 500)])
+    for i, rows in enumerate(runs):
+      _fake_run(sweep, f'd{i}', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+      _eval_csv(sweep / f'd{i}', rows)
+  rows = aggregate.targets_table([tmp_path / n for n in sweeps], 'ddpg (trained on train)',
+                                 50_000).splitlines()[2:]
+  # 100k and more than 120k: beyond 110k, 2.2x so far, under 3x or not.
+  assert '| beyond 110,000 (1/2) | > 2.2x | not yet known | 0.0 | - | - | - | - |' in rows[0]
+  # 100k, 200k and a run that stopped unreached at 60k: the median is 100k-200k.
+  assert '| 100,000-200,000 (2/3) | 2.0-4.0x | not yet known |' in rows[1]
+  # 160k and more than 170k: beyond 165k, so 3x is passed whatever comes.
+  assert '| beyond 165,000 (1/2) | > 3.3x | yes |' in rows[2]
+
+
+def test_targets_table_names_the_methods_it_leaves_out(tmp_path, capsys):
+  _fake_run(tmp_path, 'm0', 'dqn_meta', 'train', {'train': [1]})
+  _eval_csv(tmp_path / 'm0', [(60_000, 500)])
+  _fake_run(tmp_path, 'd0', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
+  _eval_csv(tmp_path / 'd0', [(50_000, 0)])
+  assert len(aggregate.targets_table([tmp_path], 'ddpg (trained on train)',
+                                     50_000).splitlines()) == 2
+  assert 'dqn_meta (trained on train) left out of the targets' in capsys.readouterr().err
