@@ -481,8 +481,9 @@ def adaptation_table(groups, at_steps, fractions, count_pretraining=False):
 def speedup_table(groups, at_step, count_pretraining=False):
   """The adaptation benchmark's target, per pair of methods: method A's mean
   evaluation return at `at_step` env steps, the env steps method B's runs
-  took to first reach it (median over the runs that do), and that as a
-  multiple of `at_step` (`count_pretraining`: env steps with pre-training)."""
+  took to first reach it (their median, bounded where runs that never do
+  decide it: median_bounds), and that as a multiple of `at_step`
+  (`count_pretraining`: env steps with pre-training)."""
   curves = {m: read_curves(dirs, count_pretraining)
             for m, dirs in _runs_by_method(groups).items()}
   lines = [f'| method A | its return at {at_step:,} (its runs there) | method B | B\'s env '
@@ -495,11 +496,7 @@ def speedup_table(groups, at_step, count_pretraining=False):
     for b in sorted(curves):
       if b == a:
         continue
-      steps = [s for s in (env_steps_to_reach(c, target) for c in curves[b].values())
-               if s is not None]
-      reached = f'({len(steps)}/{len(curves[b])})'
-      cell = f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}'
-      ratio = f'{np.median(steps) / at_step:.1f}x' if steps else '-'
+      cell, ratio, _, _ = _steps_to_return(curves[b], target, at_step)
       lines.append(f'| {a} | {target:.1f} ({len(values)}/{len(curves[a])}) | {b} | {cell} | '
                    f'{ratio} |')
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
@@ -514,6 +511,22 @@ def median_bounds(reached, last_steps):
   low = np.median([s if s is not None else last for s, last in zip(reached, last_steps)])
   high = np.median([s if s is not None else np.inf for s in reached])
   return float(low), float(high)
+
+
+def _steps_to_return(curves, target, at_step):
+  """The cells for the env steps `curves`' runs took to first reach
+  `target`: the median (or its bounds, `beyond N` or `N-M`) with how many
+  runs reach it, the same as a multiple of `at_step`, and the bounds."""
+  steps = [env_steps_to_reach(c, target) for c in curves.values()]
+  last_steps = [c[0][-1] if c[0].size else 0 for c in curves.values()]
+  low, high = median_bounds(steps, last_steps)
+  reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
+  if low == high:
+    return f'{low:,.0f} {reached}', f'{low / at_step:.1f}x', low, high
+  if high == np.inf:
+    return f'beyond {low:,.0f} {reached}', f'> {low / at_step:.1f}x', low, high
+  return (f'{low:,.0f}-{high:,.0f} {reached}', f'{low / at_step:.1f}-{high / at_step:.1f}x',
+          low, high)
 
 
 TARGET_LAYOUTS = ('shifted', 'train@1', 'train@2')
@@ -549,16 +562,8 @@ def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
               f'none during training at {at_step:,} env steps)', file=sys.stderr)
         continue
       target = float(np.mean(values))
-      steps = [env_steps_to_reach(c, target) for c in scratch_curves.values()]
-      reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
-      low, high = median_bounds(steps, [c[0][-1] for c in scratch_curves.values()])
-      if low == high:
-        cells = [f'{low:,.0f} {reached}', f'{low / at_step:.1f}x']
-      elif high == np.inf:
-        cells = [f'beyond {low:,.0f} {reached}', f'> {low / at_step:.1f}x']
-      else:
-        cells = [f'{low:,.0f}-{high:,.0f} {reached}',
-                 f'{low / at_step:.1f}-{high / at_step:.1f}x']
+      steps_cell, ratio, low, high = _steps_to_return(scratch_curves, target, at_step)
+      cells = [steps_cell, ratio]
       cells.append('yes' if low / at_step >= speedup else
                    'no' if high / at_step < speedup else 'not yet known')
       on_train = rows[(method, 'train')]['return_mean']

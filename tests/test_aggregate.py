@@ -251,12 +251,13 @@ def test_speedup_table_gives_the_env_steps_to_another_methods_early_return(tmp_p
   _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, 450), (200_000, 1000)])
   _eval_csv(tmp_path / 'd1', [(50_000, 100), (100_000, 200), (200_000, 300)])
   lines = aggregate.speedup_table(aggregate.collect(tmp_path), 50_000).splitlines()[2:]
-  # The meta-controller has 500 at 50k; one DDPG run reaches it at 200k, one never.
+  # The meta-controller has 500 at 50k; one DDPG run reaches it at 200k, one
+  # never within its 200k: the median is beyond 200k, not the one run's 200k.
   assert lines == [
       '| ddpg (trained on train) | 100.0 (2/2) | dqn_meta (trained on train) | 50,000 (2/2) | '
       '1.0x |',
-      '| dqn_meta (trained on train) | 500.0 (2/2) | ddpg (trained on train) | 200,000 (1/2) | '
-      '4.0x |']
+      '| dqn_meta (trained on train) | 500.0 (2/2) | ddpg (trained on train) | '
+      'beyond 200,000 (1/2) | > 4.0x |']
 
 
 def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_path):
