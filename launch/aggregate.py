@@ -537,7 +537,8 @@ def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
   method and terrain (each of `sweep_dirs` one terrain's sweep): its mean
   evaluation return at `at_step` env steps of its own, the env steps the
   `scratch` method's runs took to first reach it (their median, bounded
-  where some runs never do: median_bounds; unreached runs are not dropped), that as a multiple of `at_step` against `speedup`, and its
+  where some runs never do: median_bounds; unreached runs are not
+  dropped), that as a multiple of `at_step` against `speedup`, and its
   100-episode return on each of TARGET_LAYOUTS as a share of its return on
   `train` against `retention`."""
   lines = [f'| terrain | method | runs | return at {at_step:,} | {scratch}: env steps to '
@@ -563,17 +564,17 @@ def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
         continue
       target = float(np.mean(values))
       steps_cell, ratio, low, high = _steps_to_return(scratch_curves, target, at_step)
-      cells = [steps_cell, ratio]
-      cells.append('yes' if low / at_step >= speedup else
-                   'no' if high / at_step < speedup else 'not yet known')
       on_train = rows[(method, 'train')]['return_mean']
+      cells = [steps_cell, ratio,
+               'yes' if low / at_step >= speedup else
+               'no' if high / at_step < speedup else 'not yet known',
+               f'{on_train:.1f}']
       shares = []
       for layout in TARGET_LAYOUTS:
         other = rows.get((method, layout))
-        shares.append(other['return_mean'] / on_train if other and on_train > 0 else None)
-      cells.append(f'{on_train:.1f}')
-      cells += [f"{rows[(method, l)]['return_mean']:.1f} ({s:.0%})" if s is not None
-                else '-' for l, s in zip(TARGET_LAYOUTS, shares)]
+        share = other['return_mean'] / on_train if other and on_train > 0 else None
+        shares.append(share)
+        cells.append(f"{other['return_mean']:.1f} ({share:.0%})" if share is not None else '-')
       cells.append('-' if None in shares else
                    'yes' if min(shares) >= retention else 'no')
       lines.append(f'| {terrain} | {method} | {len(by_method[method])} | '
