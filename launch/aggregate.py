@@ -393,15 +393,16 @@ def _runs_by_method(groups):
 
 
 def steps_table(groups, thresholds, count_pretraining=False):
-  """Sample cost: per method and return threshold, the median over the runs
-  that reach it of the env steps they took (with `count_pretraining`, their
-  pre-training's too), and how many reach it."""
+  """Sample cost: per method and return threshold, the median env steps its
+  runs took to first reach it (with `count_pretraining`, their
+  pre-training's too; bounded where runs that never do decide it:
+  median_bounds), and how many reach it."""
   header = ' | '.join(f'return >= {t:g}' for t in thresholds)
   lines = [f'| method | runs | pre-training env steps | {header} |',
            '|---|---|---|' + '---|' * len(thresholds)]
   for method, run_dirs in sorted(_runs_by_method(groups).items()):
     curves = read_curves(run_dirs, count_pretraining)
-    cells = [_steps_to_reach_cell(curves, t) for t in thresholds]
+    cells = [_steps_to_return(curves, t)[0] for t in thresholds]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')
   return '\n'.join(lines) + '\n'
@@ -413,14 +414,6 @@ def _pretraining_cell(run_dirs):
   pretraining = {pretraining_env_steps(d) for d in run_dirs}
   return (f'{pretraining.pop():,}' if len(pretraining) == 1 and None not in pretraining
           else 'unknown')
-
-
-def _steps_to_reach_cell(curves, threshold):
-  """Median env steps to `threshold` over the runs that reach it, and how many do."""
-  steps = [s for s in (env_steps_to_reach(c, threshold) for c in curves.values())
-           if s is not None]
-  reached = f'({len(steps)}/{len(curves)})'
-  return f'{np.median(steps):,.0f} {reached}' if steps else f'not reached {reached}'
 
 
 def return_at(curve, step):
@@ -471,7 +464,7 @@ def adaptation_table(groups, at_steps, fractions, count_pretraining=False):
                 if v is not None]
       cells.append(f'{np.mean(values):.1f} ({len(values)}/{len(run_dirs)})' if values
                    else _no_return_at(curves[method], step))
-    cells += [_steps_to_reach_cell(curves[method], f * best) if positive else '-'
+    cells += [_steps_to_return(curves[method], f * best)[0] if positive else '-'
               for f in fractions]
     lines.append(f'| {method} | {len(run_dirs)} | {_pretraining_cell(run_dirs)} | '
                  f'{" | ".join(cells)} |')
@@ -496,10 +489,16 @@ def speedup_table(groups, at_step, count_pretraining=False):
     for b in sorted(curves):
       if b == a:
         continue
-      cell, ratio, _, _ = _steps_to_return(curves[b], target, at_step)
+      cell, low, high = _steps_to_return(curves[b], target)
       lines.append(f'| {a} | {target:.1f} ({len(values)}/{len(curves[a])}) | {b} | {cell} | '
-                   f'{ratio} |')
+                   f'{_ratio_cell(low, high, at_step)} |')
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
+
+
+# How the tables' env steps to a return are read (_steps_to_return).
+MEDIAN_OVER_RUNS = ('the median over all the runs, how many reach it in brackets: a run '
+                    'that never does took more than its last evaluation\'s env steps, so where such '
+                    'runs decide the median it reads `beyond N` or a range `N-M`')
 
 
 def median_bounds(reached, last_steps):
@@ -513,20 +512,29 @@ def median_bounds(reached, last_steps):
   return float(low), float(high)
 
 
-def _steps_to_return(curves, target, at_step):
-  """The cells for the env steps `curves`' runs took to first reach
-  `target`: the median (or its bounds, `beyond N` or `N-M`) with how many
-  runs reach it, the same as a multiple of `at_step`, and the bounds."""
+def _steps_to_return(curves, target):
+  """The cell for the env steps `curves`' runs took to first reach
+  `target`: the median (or its bounds, `beyond N` or `N-M`, where runs
+  that never reach it decide it) with how many runs reach it; and the
+  bounds."""
   steps = [env_steps_to_reach(c, target) for c in curves.values()]
   last_steps = [c[0][-1] if c[0].size else 0 for c in curves.values()]
   low, high = median_bounds(steps, last_steps)
   reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
   if low == high:
-    return f'{low:,.0f} {reached}', f'{low / at_step:.1f}x', low, high
+    return f'{low:,.0f} {reached}', low, high
   if high == np.inf:
-    return f'beyond {low:,.0f} {reached}', f'> {low / at_step:.1f}x', low, high
-  return (f'{low:,.0f}-{high:,.0f} {reached}', f'{low / at_step:.1f}-{high / at_step:.1f}x',
-          low, high)
+    return f'beyond {low:,.0f} {reached}', low, high
+  return f'{low:,.0f}-{high:,.0f} {reached}', low, high
+
+
+def _ratio_cell(low, high, at_step):
+  """Median bounds from _steps_to_return as multiples of `at_step`."""
+  if low == high:
+    return f'{low / at_step:.1f}x'
+  if high == np.inf:
+    return f'> {low / at_step:.1f}x'
+  return f'{low / at_step:.1f}-{high / at_step:.1f}x'
 
 
 TARGET_LAYOUTS = ('shifted', 'train@1', 'train@2')
@@ -563,9 +571,9 @@ def targets_table(sweep_dirs, scratch, at_step, speedup=3.0, retention=0.9):
               f'none during training at {at_step:,} env steps)', file=sys.stderr)
         continue
       target = float(np.mean(values))
-      steps_cell, ratio, low, high = _steps_to_return(scratch_curves, target, at_step)
+      steps_cell, low, high = _steps_to_return(scratch_curves, target)
       on_train = rows[(method, 'train')]['return_mean']
-      cells = [steps_cell, ratio,
+      cells = [steps_cell, _ratio_cell(low, high, at_step),
                'yes' if low / at_step >= speedup else
                'no' if high / at_step < speedup else 'not yet known',
                f'{on_train:.1f}']
@@ -799,7 +807,7 @@ def main():
     markdown = ('Summary (100 evaluation episodes per run and layout; return mean +- std '
                 'over all the runs\' episodes):\n\n' + summary + '\n' + markdown)
   markdown += ('\nEnv steps to the first evaluation during training at or '
-               'above each return: median over the runs that reach it (how many do); '
+               f'above each return: {MEDIAN_OVER_RUNS}; '
                + ('the options\' pre-training counted in them.\n\n' if count else
                   'the pre-training steps of the options come on top.\n\n')
                + steps)
@@ -811,12 +819,12 @@ def main():
       parser.exit(2, f'error: {e}\n')
     markdown += ('\nAdaptation speed (mean evaluation return during training at given '
                  'env steps; env steps to fractions of the best method\'s final return, '
-                 'median over the runs that reach it):\n\n' + adaptation)
+                 f'{MEDIAN_OVER_RUNS}):\n\n' + adaptation)
     speedup = speedup_table(groups, args.speedup_at, count) if args.speedup_at else ''
     if speedup:
       markdown += (f'\nSpeed-up: the env steps each method B took to reach the return '
                    f'method A had at {args.speedup_at:,} (first evaluation at or above '
-                   'it; median over the runs that reach it):\n\n' + speedup)
+                   f'it; {MEDIAN_OVER_RUNS}):\n\n' + speedup)
   if args.ablation_reference:
     try:
       ablation = ablation_table(groups, args.ablation_reference, args.baseline)

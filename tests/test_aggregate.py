@@ -147,9 +147,12 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
   assert aggregate.pretraining_env_steps(tmp_path / 'transfer' / 'd1') == 1000
   assert [m for m, _ in aggregate.collect(tmp_path / 'transfer')] == [
       'ddpg+transfer (trained on train)']
-  markdown = aggregate.steps_table(aggregate.collect(tmp_path / 'sweep'), [100, 200])
-  assert '| ddpg (trained on train) | 1 | 0 | 2,000 (1/1) | 2,000 (1/1) |' in markdown
-  assert '| dqn_meta[a,b] (trained on train) | 2 | 3,500 | 2,500 (2/2) | not reached (0/2) |' in markdown
+  markdown = aggregate.steps_table(aggregate.collect(tmp_path / 'sweep'), [100, 115, 200])
+  assert '| ddpg (trained on train) | 1 | 0 | 2,000 (1/1) | 2,000 (1/1) | 2,000 (1/1) |' in markdown
+  # m1 never reaches 115 (it ends at 3,000 env steps): it is not dropped
+  # from the median, which is then only bounded from below.
+  assert ('| dqn_meta[a,b] (trained on train) | 2 | 3,500 | 2,500 (2/2) | beyond 2,500 (1/2) '
+          '| beyond 3,000 (0/2) |') in markdown
   (tmp_path / 'checkpoints' / 'b.json').unlink()
   assert aggregate.pretraining_env_steps(run) is None
 
@@ -272,11 +275,13 @@ def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_p
   markdown = aggregate.adaptation_table(aggregate.collect(tmp_path), [20_000, 50_000, 200_000],
                                         [0.5, 0.9])
   # Best final return: ddpg's 1000 (the meta-controller's runs end at 900).
+  # m0 never reaches its 90% (900) within 100k env steps: the median of m1's
+  # 100k and m0's "more than 100k" is only bounded from below.
   assert markdown.startswith('Best final return: 1000.0 (ddpg (trained on train)).')
   assert ('| ddpg (trained on train) | 1 | 0 | first evaluation at 50,000 | 100.0 (1/1) | '
           '1000.0 (1/1) | 200,000 (1/1) | 200,000 (1/1) |') in markdown
   assert ('| dqn_meta (trained on train) | 2 | 0 | first evaluation at 50,000 | 500.0 (2/2) | '
-          'not trained that long | 75,000 (2/2) | 100,000 (1/2) |') in markdown
+          'not trained that long | 75,000 (2/2) | beyond 100,000 (1/2) |') in markdown
 
 
 def test_ablation_table_compares_each_method_with_the_reference(tmp_path):
