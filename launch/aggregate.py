@@ -497,8 +497,8 @@ def speedup_table(groups, at_step, count_pretraining=False):
 
 # How the tables' env steps to a return are read (_steps_to_return).
 MEDIAN_OVER_RUNS = ('the median over all the runs, how many reach it in brackets: a run '
-                    'that never does took more than its last evaluation\'s env steps, so where such '
-                    'runs decide the median it reads `beyond N` or a range `N-M`')
+                    'that never does took more than its last evaluation\'s env steps, so '
+                    'where such runs decide the median it reads `beyond N` or a range `N-M`')
 
 
 def median_bounds(reached, last_steps):
