@@ -521,20 +521,22 @@ def _steps_to_return(curves, target):
   last_steps = [c[0][-1] if c[0].size else 0 for c in curves.values()]
   low, high = median_bounds(steps, last_steps)
   reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
-  if low == high:
-    return f'{low:,.0f} {reached}', low, high
-  if high == np.inf:
-    return f'beyond {low:,.0f} {reached}', low, high
-  return f'{low:,.0f}-{high:,.0f} {reached}', low, high
+  return f"{_bounds_text(low, high, lambda s: f'{s:,.0f}', 'beyond ')} {reached}", low, high
 
 
 def _ratio_cell(low, high, at_step):
   """Median bounds from _steps_to_return as multiples of `at_step`."""
+  return _bounds_text(low / at_step, high / at_step, lambda r: f'{r:.1f}', '> ') + 'x'
+
+
+def _bounds_text(low, high, number, beyond):
+  """Bounds on a median as text: the value where they agree, `beyond`
+  the low bound where the high one is infinite, else the range."""
   if low == high:
-    return f'{low / at_step:.1f}x'
+    return number(low)
   if high == np.inf:
-    return f'> {low / at_step:.1f}x'
-  return f'{low / at_step:.1f}-{high / at_step:.1f}x'
+    return beyond + number(low)
+  return f'{number(low)}-{number(high)}'
 
 
 TARGET_LAYOUTS = ('shifted', 'train@1', 'train@2')
