@@ -521,7 +521,8 @@ def _steps_to_return(curves, target):
   last_steps = [c[0][-1] if c[0].size else 0 for c in curves.values()]
   low, high = median_bounds(steps, last_steps)
   reached = f'({sum(s is not None for s in steps)}/{len(steps)})'
-  return f"{_bounds_text(low, high, lambda s: f'{s:,.0f}', 'beyond ')} {reached}", low, high
+  text = _bounds_text(low, high, lambda s: f'{s:,.0f}', 'beyond ')
+  return f'{text} {reached}', low, high
 
 
 def _ratio_cell(low, high, at_step):
