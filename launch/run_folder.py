@@ -75,6 +75,34 @@ def remove_partial_writes(workdir):
     os.remove(path)
 
 
+def _holder_text(pid):
+  return f'process {pid} on {socket.gethostname()}'
+
+
+def lock_holder(workdir):
+  """Who holds the folder's lock, read without taking it (so it is safe
+  beside a running process): its holder text ('process N on HOST'), or None
+  when no live process holds it. The holder writes that text when it takes
+  the lock and clears it when it ends; a process killed outright leaves it,
+  so a holder on this machine counts only while its process lives (a reused
+  process id would be taken for it), and one on another machine, which this
+  one cannot see, counts while its text is there."""
+  path = os.path.join(workdir, LOCK)
+  holder = open(path).read().strip() if os.path.exists(path) else ''
+  words = holder.split()
+  if len(words) != 4 or words[0] != 'process' or not words[1].isdigit():
+    return None
+  if words[3] != socket.gethostname():
+    return holder
+  try:
+    os.kill(int(words[1]), 0)
+  except ProcessLookupError:
+    return None
+  except PermissionError:  # alive, another user's
+    pass
+  return holder
+
+
 class Lock:
   """An exclusive lock on a run folder for the life of one process (an
   advisory `flock`, released by the kernel whatever way the process ends)."""
@@ -95,7 +123,7 @@ class Lock:
                            'wait for it to end or choose another --workdir') from None
     self._file.seek(0)
     self._file.truncate()
-    self._file.write(f'process {os.getpid()} on {socket.gethostname()}\n')
+    self._file.write(_holder_text(os.getpid()) + '\n')
     self._file.flush()
     return self
 

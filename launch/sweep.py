@@ -192,10 +192,11 @@ def is_finished(run_dir, sweep):
 def run_status(sweep, run_dir, total_steps):
   """One run's progress, read from its files alone (no checkpoint is
   loaded, no lock taken, so it is safe beside a running sweep): its state
-  ('not started', 'training', 'evaluating' or 'finished'), how many of the
-  sweep's final evaluations it has, the env steps of its logged episodes (a
-  resume continues from the last checkpoint, which may be behind them) and
-  its last evaluation during training."""
+  ('not started', 'training', 'evaluating', 'stopped': started, unfinished
+  and held by no live process, so a rerun resumes it; or 'finished'), how
+  many of the sweep's final evaluations it has, the env steps of its logged
+  episodes (a resume continues from the last checkpoint, which may be behind
+  them) and its last evaluation during training."""
   from launch import plot  # pylint: disable=g-import-not-at-top  (matplotlib)
   def last_point(train):
     exists = os.path.exists(os.path.join(
@@ -210,6 +211,8 @@ def run_status(sweep, run_dir, total_steps):
     state = 'evaluating'
   else:
     state = 'training' if episode else 'not started'
+  if state in ('training', 'evaluating') and not run_folder.lock_holder(run_dir):
+    state = 'stopped'
   evaluated = len(sweep.evaluate_on) - len([m for m in missing if m != run_folder.RESULT])
   return {'state': state, 'evaluated': (evaluated, len(sweep.evaluate_on)),
           'steps': episode[0] if episode else 0, 'total_steps': total_steps,
@@ -230,7 +233,7 @@ def format_status(statuses):
   lines = []
   for name, s in statuses.items():
     state = s['state']
-    if state == 'evaluating':
+    if state == 'evaluating' or state == 'stopped' and s['evaluated'][0]:
       state += ' ({} of {} done)'.format(*s['evaluated'])
     line = f"{name:<{width}}  {state:<26} {s['steps']:>9,} of {s['total_steps']:,} env steps"
     if s['last_eval']:
@@ -238,7 +241,8 @@ def format_status(statuses):
     lines.append(line)
   states = collections.Counter(s['state'] for s in statuses.values())
   lines.append(f'{len(statuses)} runs: ' + ', '.join(
-      f'{states[k]} {k}' for k in ('finished', 'evaluating', 'training', 'not started')))
+      f'{states[k]} {k}' for k in ('finished', 'evaluating', 'training', 'stopped',
+                                   'not started')))
   return '\n'.join(lines)
 
 
@@ -261,15 +265,16 @@ def run_one(sweep, name, assignment, sweep_dir, command=None):
       'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed,
       'evaluate_on': list(sweep.evaluate_on)})
   loop.run_experiment(config, run_dir, resume=True, command=command)
-  for layout in sweep.evaluate_on:
-    out = os.path.join(run_dir, f'eval_{layout}.json')
-    if os.path.exists(out):
-      continue
-    summary = rollouts.evaluate_checkpoint(
-        os.path.join(run_dir, run_folder.CHECKPOINT), sweep.evaluate_episodes,
-        seed=sweep.evaluate_seed,
-        task_overrides=dict(sweep.evaluate_overrides, **evaluation_overrides(layout)))
-    run_folder.write_json(out, summary)
+  with run_folder.Lock(run_dir):  # as training does: one process at a time, seen by --status
+    for layout in sweep.evaluate_on:
+      out = os.path.join(run_dir, f'eval_{layout}.json')
+      if os.path.exists(out):
+        continue
+      summary = rollouts.evaluate_checkpoint(
+          os.path.join(run_dir, run_folder.CHECKPOINT), sweep.evaluate_episodes,
+          seed=sweep.evaluate_seed,
+          task_overrides=dict(sweep.evaluate_overrides, **evaluation_overrides(layout)))
+      run_folder.write_json(out, summary)
   return name
 
 

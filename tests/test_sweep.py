@@ -5,6 +5,7 @@ import os
 import re
 import shlex
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -12,6 +13,7 @@ import time
 import pytest
 
 from launch import factory
+from launch import run_folder
 from launch import sweep
 from launch.configs import experiment as experiment_config
 from launch.sweeps import ADAPTATION_ARMS
@@ -82,8 +84,9 @@ def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path
       {'layout': 'train'}, {'layout': 'shifted'}, {'layout': 'train', 'train_layout_seed': 1},
       {'layout': 'train', 'train_layout_seed': 2})]
   assert sorted(os.listdir(tmp_path / name)) == [
-      'eval_shifted.json', 'eval_train.json', 'eval_train@1.json', 'eval_train@2.json',
-      'run.json']
+      '.lock', 'eval_shifted.json', 'eval_train.json', 'eval_train@1.json',
+      'eval_train@2.json', 'run.json']
+  assert run_folder.lock_holder(tmp_path / name) is None  # released when they end
   with open(tmp_path / name / 'run.json') as f:  # what aggregate needs to call it finished
     assert json.load(f)['evaluate_on'] == ['train', 'shifted', 'train@1', 'train@2']
 
@@ -269,33 +272,43 @@ def test_the_shipped_sweeps_keep_the_budgets_of_their_archived_runs(name):
 def test_status_reads_each_runs_progress_from_its_folder(tmp_path):
   path = tmp_path / 'status.py'
   path.write_text(open(SMOKE).read().replace(
-      "grid={'seed': [0, 1]}", "grid={'seed': [0, 1, 2, 3]}").replace(
+      "grid={'seed': [0, 1]}", "grid={'seed': [0, 1, 2, 3, 4, 5]}").replace(
           'evaluate_on=()', "evaluate_on=('train', 'shifted')").replace("task='run'",
                                                                        "task='obstacles'"))
   sweep_dir = tmp_path / 'runs'
   episodes = 'step,episode,return\n100,1,-5.0\n200,2,-4.0\n'
   evaluations = 'step,episodes,return_mean\n150,1,-3.5\n'
+  dead = subprocess.run([sys.executable, '-c', 'import os; print(os.getpid())'],
+                        capture_output=True, text=True, check=True).stdout.strip()
   for name, files in {
       'seed=0': {'episodes.csv': episodes, 'eval.csv': evaluations, 'result.json': '{}',
                  'eval_train.json': '{}', 'eval_shifted.json': '{}'},
       'seed=1': {'episodes.csv': episodes, 'eval.csv': evaluations, 'result.json': '{}',
                  'eval_train.json': '{}'},
       'seed=2': {'episodes.csv': episodes, 'eval.csv': evaluations},
+      # Killed outright: its holder text stays, naming a process that is gone.
+      'seed=4': {'episodes.csv': episodes, run_folder.LOCK: f'process {dead} on {socket.gethostname()}\n'},
+      # Held on another machine, which this one cannot see: taken as held.
+      'seed=5': {'episodes.csv': episodes, run_folder.LOCK: 'process 1 on another-host\n'},
   }.items():
     (sweep_dir / name).mkdir(parents=True)
     for file_name, text in files.items():
       (sweep_dir / name / file_name).write_text(text)
-  statuses = sweep.sweep_status(str(path), str(sweep_dir))
+  with run_folder.Lock(sweep_dir / 'seed=2'):  # a live process trains in seed=2
+    statuses = sweep.sweep_status(str(path), str(sweep_dir))
   assert {n: s['state'] for n, s in statuses.items()} == {
-      'seed=0': 'finished', 'seed=1': 'evaluating', 'seed=2': 'training',
-      'seed=3': 'not started'}
+      'seed=0': 'finished', 'seed=1': 'stopped', 'seed=2': 'training',
+      'seed=3': 'not started', 'seed=4': 'stopped', 'seed=5': 'training'}
+  assert sweep.sweep_status(str(path), str(sweep_dir), only='=2$')['seed=2']['state'] == 'stopped'
+  with run_folder.Lock(sweep_dir / 'seed=1'):
+    assert sweep.sweep_status(str(path), str(sweep_dir), only='=1$')['seed=1']['state'] == 'evaluating'
   assert statuses['seed=1']['evaluated'] == (1, 2) and statuses['seed=0']['evaluated'] == (2, 2)
   assert statuses['seed=2']['steps'] == 200 and statuses['seed=2']['total_steps'] == 300
   assert statuses['seed=2']['last_eval'] == (150, -3.5)
   assert statuses['seed=3']['steps'] == 0 and statuses['seed=3']['last_eval'] is None
   assert not (sweep_dir / 'seed=3').exists()  # reading made nothing
   lines = sweep.format_status(statuses).splitlines()
-  assert lines[-1] == '4 runs: 1 finished, 1 evaluating, 1 training, 1 not started'
-  assert 'evaluating (1 of 2 done)' in lines[1]
+  assert lines[-1] == '6 runs: 1 finished, 0 evaluating, 2 training, 2 stopped, 1 not started'
+  assert 'stopped (1 of 2 done)' in lines[1]
   assert 'last evaluation -3.5 at 150' in lines[2]
   assert list(sweep.sweep_status(str(path), str(sweep_dir), only='=1$')) == ['seed=1']
