@@ -75,10 +75,6 @@ def remove_partial_writes(workdir):
     os.remove(path)
 
 
-def _holder_text(pid):
-  return f'process {pid} on {socket.gethostname()}'
-
-
 def lock_holder(workdir):
   """Who holds the folder's lock, read without taking it (so it is safe
   beside a running process): its holder text ('process N on HOST'), or None
@@ -123,7 +119,7 @@ class Lock:
                            'wait for it to end or choose another --workdir') from None
     self._file.seek(0)
     self._file.truncate()
-    self._file.write(_holder_text(os.getpid()) + '\n')
+    self._file.write(f'process {os.getpid()} on {socket.gethostname()}\n')
     self._file.flush()
     return self
 
