@@ -233,7 +233,7 @@ def format_status(statuses):
   lines = []
   for name, s in statuses.items():
     state = s['state']
-    if state == 'evaluating' or state == 'stopped' and s['evaluated'][0]:
+    if state == 'evaluating' or (state == 'stopped' and s['evaluated'][0]):
       state += ' ({} of {} done)'.format(*s['evaluated'])
     line = f"{name:<{width}}  {state:<26} {s['steps']:>9,} of {s['total_steps']:,} env steps"
     if s['last_eval']:
