@@ -20,6 +20,7 @@ RNG); with frozen options and no residual it is exactly the DQN's.
 import json
 
 import ml_collections
+import numpy as np
 
 from agents.ddpg import DDPG
 from agents.dqn import DQN
@@ -86,6 +87,9 @@ too; with `config.residual.enabled`, the residual learner.
                          'at least one entry of the wrapped environment')
       self.residual = Residual(self.options, ObservationFlattener(observation_spec, low_level_keys),
                                low_level_action_spec, config.residual, seed + len(self.options))
+    # 'uniform': every decision draws an option uniformly at random (in
+    # evaluation too) and the DQN never updates; the options still fine-tune.
+    self.uniform = config.get('meta_policy', 'dqn') == 'uniform'
     self.attach(self.options, explore=True)
     self._pending = []  # (learner, its transition, its critic warm-up) not yet learned from
 
@@ -100,6 +104,11 @@ too; with `config.residual.enabled`, the residual learner.
       if self.residual is not None:
         option.corrected_by(self.residual, index, explore and self.residual.explore)
 
+  def select_action(self, observation, explore):
+    if self.uniform:
+      return np.int64(self.rng.randint(self.num_actions))
+    return super().select_action(observation, explore)
+
   def observe(self, transition):
     super().observe(transition)
     for index, low_level in transition.low_level:
@@ -112,7 +121,7 @@ too; with `config.residual.enabled`, the residual learner.
                               self.residual.critic_warmup))
 
   def update(self):
-    metrics = super().update()
+    metrics = {} if self.uniform else super().update()
     for learner, low_level, critic_warmup in self._pending:
       learner.observe(low_level)
       learner.update(train_actor=learner.updates >= critic_warmup)

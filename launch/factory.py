@@ -67,9 +67,21 @@ def resolve_path(path):
 def make_options(agent_config, env):
   """The meta-controller's options, in `option_paths` order, each loaded
   from its checkpoint."""
-  return [Option(os.path.splitext(os.path.basename(path))[0], resolve_path(path),
-                 env.observation_spec(), env.action_spec())
-          for path in agent_config.option_paths]
+  return [Option(name, resolve_path(path), env.observation_spec(), env.action_spec())
+          for name, path in zip(option_names(agent_config.option_paths),
+                                agent_config.option_paths)]
+
+
+def option_names(paths):
+  """Each option's name: its file name without the extension; a name that
+  repeats (the same checkpoint twice) gets `_2`, `_3`, ... from its second
+  use on."""
+  names, seen = [], {}
+  for path in paths:
+    name = os.path.splitext(os.path.basename(path))[0]
+    seen[name] = seen.get(name, 0) + 1
+    names.append(name if seen[name] == 1 else f'{name}_{seen[name]}')
+  return names
 
 
 def make_environment(config, seed, explore=False, from_start_states=False):

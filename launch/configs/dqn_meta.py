@@ -27,6 +27,7 @@ REPORT_LIBRARY = ('checkpoints/report/run.pt', 'checkpoints/report/jump_high.pt'
 ROUGH_LIBRARY = ('checkpoints/rough/run_rough.pt', 'checkpoints/rough/jump_far_rough.pt',
                  'checkpoints/rough/run_td3.pt')
 ROUGH_600K_LIBRARY = ('checkpoints/rough/run_rough_600k.pt',) + ROUGH_LIBRARY[1:]
+META_POLICIES = ('dqn', 'uniform')
 
 
 def get_config():
@@ -50,6 +51,11 @@ def get_config():
   # k > 0: the meta-controller may interrupt the running option every k
   # low-level steps (agents/options.py); 0: options run their N steps.
   config.interrupt_every = 0
+  # How the option is chosen at each decision: 'dqn', the learned
+  # meta-controller; 'uniform', drawn uniformly at random in training and
+  # evaluation alike, the DQN never updated (an ablation: fine-tuning and
+  # the library without meta-learning).
+  config.meta_policy = 'dqn'
   # Fine-tuning the options while the meta-controller learns: each option's
   # DDPG learner (warm-started from its checkpoint) trains on the low-level
   # transitions of the steps it ran, with the course's reward; the
@@ -106,6 +112,7 @@ RULES = dict(
     steps_per_option=v.POSITIVE_INT,
     option_discount=v.UNIT_INTERVAL,
     interrupt_every=v.NONNEGATIVE_INT,
+    meta_policy=v.one_of(*META_POLICIES),
     finetune=dict(
         enabled=v.BOOLEAN,
         actor_lr=ddpg.RULES['actor_lr'],

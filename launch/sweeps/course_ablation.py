@@ -1,0 +1,70 @@
+"""The course ablation: what each part of the fine-tuned hierarchy adds.
+
+On the block course (`obstacles`, the fixed `train` layout), 200k env steps
+of each arm's own, evaluated every 20k env steps during training and at the
+end with 100 episodes (seed 12345) on `train` and `shifted`:
+
+  hierarchy_finetune      the meta-controller over the default library
+                          (run_rough_600k, jump_far_rough, run_td3), options
+                          fine-tuned: the same config as the fine-tuned arm of
+                          rough_library_long_run.py
+  runner_only_finetune    the option layer over run_rough_600k alone,
+                          fine-tuned the same way (nothing to choose)
+  runner_copies_finetune  three copies of run_rough_600k as the library
+                          (as many options, no diversity)
+  runner_warm_td3         flat DDPG with TD3's switches (the course
+                          baseline's settings), actor, critics and targets
+                          started from run_rough_600k
+  random_choice_finetune  the default library fine-tuned, the option drawn
+                          uniformly at random at every decision
+  hierarchy_library<k>    hierarchy_finetune over a library whose runner is
+                          run_rough_600k's recipe trained again with seed k
+                          (checkpoints/rough/run_rough_600k_seed<k>.pt)
+
+fp32 matmuls, as the runs it is compared with.
+"""
+
+import ml_collections
+
+from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from launch.sweeps import TD3_SWITCHES
+
+RUNNER = ROUGH_600K_LIBRARY[0]
+LIBRARY_SEEDS = (1, 2)
+
+
+def _meta(library, **agent):
+  return {'agent': 'dqn_meta', 'overrides': {'agent': dict(
+      {'option_paths': tuple(library), 'finetune': {'enabled': True}}, **agent)}}
+
+
+def arms():
+  arms = {
+      'hierarchy_finetune': _meta(ROUGH_600K_LIBRARY),
+      'runner_only_finetune': _meta((RUNNER,)),
+      'runner_copies_finetune': _meta((RUNNER,) * 3),
+      'runner_warm_td3': {'agent': 'ddpg', 'overrides': {'agent': dict(
+          TD3_SWITCHES, warm_start=RUNNER)}},
+      'random_choice_finetune': _meta(ROUGH_600K_LIBRARY, meta_policy='uniform'),
+  }
+  for seed in LIBRARY_SEEDS:
+    runner = RUNNER.replace('.pt', f'_seed{seed}.pt')
+    arms[f'hierarchy_library{seed}'] = _meta((runner,) + ROUGH_600K_LIBRARY[1:])
+  return arms
+
+
+def get_sweep():
+  return ml_collections.ConfigDict(dict(
+      agent='dqn_meta',
+      task='obstacles',
+      grid={'arm': list(arms()), 'seed': [0, 1, 2, 3, 4]},
+      overrides={
+          'total_steps': 200_000, 'eval_every': 20_000, 'checkpoint_every': 20_000,
+          'matmul_precision': 'highest',
+          'task': {'layout': 'train'},
+      },
+      arms=arms(),
+      evaluate_on=('train', 'shifted'),
+      evaluate_episodes=100,
+      cpus=1,
+  ))
