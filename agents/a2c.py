@@ -12,10 +12,10 @@ import numpy as np
 import torch
 from torch import nn
 
-from agents.networks import make_adam
-from agents.networks import mlp
-from agents.networks import seeded
-from agents.observations import ObservationFlattener
+from hier_composer.agents.networks import make_adam
+from hier_composer.agents.networks import mlp
+from hier_composer.agents.networks import seeded
+from hier_composer.agents.observations import ObservationFlattener
 
 
 class GaussianActorCritic(nn.Module):

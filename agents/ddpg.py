@@ -19,16 +19,16 @@ import numpy as np
 import torch
 from torch.nn import functional as F
 
-from agents import checkpoint
-from agents import compiled_update
-from agents import noise
-from agents.core import action_bounds
-from agents.networks import Actor
-from agents.networks import Critic
-from agents.networks import make_adam
-from agents.networks import seeded
-from agents.replay import ReplayBuffer
-from agents.observations import ObservationFlattener
+from hier_composer.agents import checkpoint
+from hier_composer.agents import compiled_update
+from hier_composer.agents import noise
+from hier_composer.agents.core import action_bounds
+from hier_composer.agents.networks import Actor
+from hier_composer.agents.networks import Critic
+from hier_composer.agents.networks import make_adam
+from hier_composer.agents.networks import seeded
+from hier_composer.agents.replay import ReplayBuffer
+from hier_composer.agents.observations import ObservationFlattener
 
 EXPLORATION = ('param', 'gaussian', 'ou')
 

@@ -12,12 +12,12 @@ import numpy as np
 import torch
 from torch.nn import functional as F
 
-from agents import checkpoint
-from agents.networks import make_adam
-from agents.networks import mlp
-from agents.networks import seeded
-from agents.replay import ReplayBuffer
-from agents.observations import ObservationFlattener
+from hier_composer.agents import checkpoint
+from hier_composer.agents.networks import make_adam
+from hier_composer.agents.networks import mlp
+from hier_composer.agents.networks import seeded
+from hier_composer.agents.replay import ReplayBuffer
+from hier_composer.agents.observations import ObservationFlattener
 
 
 class DQN:

@@ -22,12 +22,12 @@ import json
 import ml_collections
 import numpy as np
 
-from agents.ddpg import DDPG
-from agents.dqn import DQN
-from agents.observations import ObservationFlattener
-from agents.options import OPTION_LAYER_KEYS
-from agents.residual import Residual
-from launch.configs import ddpg as ddpg_config
+from hier_composer.agents.ddpg import DDPG
+from hier_composer.agents.dqn import DQN
+from hier_composer.agents.observations import ObservationFlattener
+from hier_composer.agents.options import OPTION_LAYER_KEYS
+from hier_composer.agents.residual import Residual
+from hier_composer.launch.configs import ddpg as ddpg_config
 
 
 def option_learner(option, finetune, observation_spec, action_spec, seed):

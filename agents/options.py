@@ -42,10 +42,10 @@ import ml_collections
 import numpy as np
 import torch
 
-from agents import checkpoint
-from agents.core import Transition
-from agents.networks import Actor
-from agents.observations import ObservationFlattener
+from hier_composer.agents import checkpoint
+from hier_composer.agents.core import Transition
+from hier_composer.agents.networks import Actor
+from hier_composer.agents.observations import ObservationFlattener
 
 OPTION_AGENTS = ('ddpg',)
 # The entries the option layer adds to the observation when options are

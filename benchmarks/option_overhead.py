@@ -22,15 +22,12 @@ import statistics
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 import numpy as np
 import torch
 
 import hier_composer
-from launch import factory
-from launch.configs import experiment as experiment_config
+from hier_composer.launch import factory
+from hier_composer.launch.configs import experiment as experiment_config
 
 
 def _env_loop(env, steps, policy=None):

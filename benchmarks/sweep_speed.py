@@ -11,13 +11,10 @@ import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 import ray
 import torch
 
-from launch import sweep
+from hier_composer.launch import sweep
 
 SWEEP = '''
 import ml_collections

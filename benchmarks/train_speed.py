@@ -42,9 +42,9 @@ _COMMON = textwrap.dedent('''
 ''')
 
 OURS = _COMMON + textwrap.dedent('''
-    from agents.core import Transition
-    from agents.ddpg import DDPG
-    from launch.configs import ddpg as ddpg_config
+    from hier_composer.agents.core import Transition
+    from hier_composer.agents.ddpg import DDPG
+    from hier_composer.launch.configs import ddpg as ddpg_config
     torch.set_float32_matmul_precision(precision)
     config = ddpg_config.get_config()
     config.update(random_steps=warmup, learning_starts=warmup, batch_size=256,
@@ -69,7 +69,7 @@ SB3 = _COMMON + textwrap.dedent('''
     from stable_baselines3 import DDPG
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
-    from agents.observations import ObservationFlattener
+    from hier_composer.agents.observations import ObservationFlattener
 
     class GymRun(gym.Env):
         """The same dm_env task, flattened the same way."""

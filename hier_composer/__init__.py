@@ -24,7 +24,6 @@ def _choose_headless_backend():
 
 _choose_headless_backend()
 
-# pylint: disable=wrong-import-position
 from hier_composer.registry import ALL_TASKS
 from hier_composer.registry import check_settings
 from hier_composer.registry import LAYOUTS

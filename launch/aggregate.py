@@ -37,12 +37,13 @@ import sys
 
 import numpy as np
 
-from launch import run_folder
-from launch.configs import experiment as experiment_config
-from launch.configs.dqn_meta import REPORT_LIBRARY
-from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
-from launch.configs.dqn_meta import ROUGH_LIBRARY
-from launch import stats
+from hier_composer import paths
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs.dqn_meta import REPORT_LIBRARY
+from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from hier_composer.launch.configs.dqn_meta import ROUGH_LIBRARY
+from hier_composer.launch import stats
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
                'episodes.csv')
@@ -84,11 +85,10 @@ def _library_name(option_paths):
   swaps or reorders options gets a row of its own."""
   if not option_paths:
     return ''
-  from launch import factory  # pylint: disable=g-import-not-at-top
-  paths = [factory.MOVED_CHECKPOINTS.get(os.path.normpath(p), os.path.normpath(p))
-           for p in option_paths]
+  normalised = [paths.MOVED_CHECKPOINTS.get(os.path.normpath(p), os.path.normpath(p))
+                for p in option_paths]
   for name, library in LIBRARIES.items():
-    if paths == [os.path.normpath(p) for p in library]:
+    if normalised == [os.path.normpath(p) for p in library]:
       return name
   return ','.join(os.path.splitext(os.path.basename(p))[0] for p in option_paths)
 
@@ -146,7 +146,7 @@ def _variant_settings(agent, section):
   'finetune' or 'residual') that differ from the defaults, e.g.
   '(lr=0.0003)', '(updates_per_step=2)' or '(learner.actor_lr=0.0003)'; ''
   for the defaults."""
-  from launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
   differ = {k: v for k, v in _differing(agent[section], dqn_meta.get_config()[section]).items()
             if k.split('.')[-1] not in experiment_config.SPEED_SETTINGS}
   if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:
@@ -312,7 +312,7 @@ def read_curves(run_dirs, count_pretraining=False):
   `count_pretraining`: each run's steps start after its options' (or warm
   start's) pre-training env steps, so runs compare at equal total env
   steps."""
-  from launch import plot  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch import plot  # pylint: disable=g-import-not-at-top
   empty = (np.zeros(0), np.zeros(0))
   curves = {d: plot.read_curve(d) if os.path.exists(os.path.join(d, 'eval.csv')) else empty
             for d in run_dirs}
@@ -354,7 +354,7 @@ def pretraining_env_steps(run_dir):
   warm-started from: from their cards (<checkpoint>.json, found as the
   checkpoints are), a warm start from a run's checkpoint from its own
   count; 0 without either, None when an option's card is missing."""
-  from launch import factory  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch import factory  # pylint: disable=g-import-not-at-top
   agent = _run_config(run_dir)['agent']
   total = 0
   for path in agent.get('option_paths') or ():
@@ -365,9 +365,9 @@ def pretraining_env_steps(run_dir):
   if agent.get('warm_start'):
     steps = _card_env_steps(agent['warm_start'])
     if steps is None:  # a run's checkpoint: its own count
-      from agents import checkpoint  # pylint: disable=g-import-not-at-top
+      from hier_composer.agents import checkpoint  # pylint: disable=g-import-not-at-top
       try:
-        steps = checkpoint.load(factory.resolve_path(agent['warm_start']))['progress']['step']
+        steps = checkpoint.load(paths.resolve_path(agent['warm_start']))['progress']['step']
       except checkpoint.CheckpointError:
         return None
     total += steps
@@ -377,8 +377,8 @@ def pretraining_env_steps(run_dir):
 def _card_env_steps(path):
   """The env steps on checkpoint `path`'s card (<checkpoint>.json), found as
   the checkpoint is; None without a card."""
-  from launch import factory  # pylint: disable=g-import-not-at-top
-  card = factory.resolve_path(os.path.splitext(path)[0] + '.json')
+  from hier_composer.launch import factory  # pylint: disable=g-import-not-at-top
+  card = paths.resolve_path(os.path.splitext(path)[0] + '.json')
   if not os.path.exists(card):
     return None
   with open(card) as f:
@@ -708,7 +708,7 @@ def curves(groups, out, count_pretraining=False):
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
   import matplotlib.pyplot as plt  # pylint: disable=g-import-not-at-top
-  from launch import plot  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch import plot  # pylint: disable=g-import-not-at-top
   fig, ax = plt.subplots(figsize=(6, 3.6), dpi=120)
   methods = _runs_by_method(groups)
   for index, (method, run_dirs) in enumerate(sorted(methods.items())):
@@ -852,5 +852,10 @@ def main():
   print(markdown)
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   main()
+
+
+if __name__ == '__main__':
+  run()

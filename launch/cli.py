@@ -11,10 +11,10 @@ import contextlib
 import os
 import sys
 
-from agents.checkpoint import CheckpointError
-from agents.observations import ObservationKeyError
+from hier_composer.agents.checkpoint import CheckpointError
+from hier_composer.agents.observations import ObservationKeyError
 from hier_composer.validation import ConfigError
-from launch.run_folder import RunFolderError
+from hier_composer.launch.run_folder import RunFolderError
 
 USER_ERRORS = (ConfigError, CheckpointError, RunFolderError, ObservationKeyError)
 

@@ -20,21 +20,18 @@ viewer, no display.
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 import ml_collections
 from ml_collections import config_flags
 import torch
 
-from agents import checkpoint
-from launch import cli
-from launch import rollouts
-from launch import run_folder
-from launch.configs import experiment as experiment_config
-from launch.configs import tasks
+from hier_composer.agents import checkpoint
+from hier_composer.launch import cli
+from hier_composer.launch import rollouts
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs import tasks
 
 
 def _initial_config():
@@ -93,5 +90,10 @@ def main(argv):
     run_folder.write_json(f.json, summary)
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

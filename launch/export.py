@@ -19,19 +19,16 @@ import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 import torch
 
-from agents import checkpoint
+from hier_composer.agents import checkpoint
 from hier_composer import check_settings
-from launch import cli
-from launch import rollouts
-from launch import run_folder
-from launch.configs import experiment as experiment_config
+from hier_composer.launch import cli
+from hier_composer.launch import rollouts
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
 
 flags.DEFINE_string('workdir', None, 'Finished run folder.', required=True)
 flags.DEFINE_string('out', None, 'Exported checkpoint path (.pt).', required=True)
@@ -137,5 +134,10 @@ def main(argv):
   print(json.dumps(card['evaluation'], indent=2))
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

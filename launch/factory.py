@@ -6,20 +6,21 @@ import os
 import types
 
 import hier_composer
+from hier_composer import paths
 
-from agents import checkpoint
+from hier_composer.agents import checkpoint
 
-from agents.a2c import A2C
-from agents.ddpg import DDPG
-from agents.dqn import DQN
-from agents.meta import MetaController
-from agents.options import Option
-from agents.options import OptionEnvironment
-from launch.configs import a2c as a2c_config
-from launch.configs import ddpg as ddpg_config
-from launch.configs import dqn as dqn_config
-from launch.configs import dqn_meta as dqn_meta_config
-from launch.configs import tasks
+from hier_composer.agents.a2c import A2C
+from hier_composer.agents.ddpg import DDPG
+from hier_composer.agents.dqn import DQN
+from hier_composer.agents.meta import MetaController
+from hier_composer.agents.options import Option
+from hier_composer.agents.options import OptionEnvironment
+from hier_composer.launch.configs import a2c as a2c_config
+from hier_composer.launch.configs import ddpg as ddpg_config
+from hier_composer.launch.configs import dqn as dqn_config
+from hier_composer.launch.configs import dqn_meta as dqn_meta_config
+from hier_composer.launch.configs import tasks
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,31 +38,12 @@ AGENTS = {
     'a2c': AgentKind(A2C, a2c_config),
     'dqn_meta': AgentKind(MetaController, dqn_meta_config, uses_options=True),
 }
-REPOSITORY_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+resolve_path = paths.resolve_path
 
 
 def observation_keys(config):
   keys = config.agent.get('observation_keys')
   return None if keys is None else list(keys)
-
-
-# The report's flat-ground library moved from checkpoints/ to
-# checkpoints/report/; configs saved before (the archived runs in docs/runs/)
-# name the old paths.
-MOVED_CHECKPOINTS = {
-    os.path.join('checkpoints', name): os.path.join('checkpoints', 'report', name)
-    for primitive in ('run', 'jump_high', 'jump_far') for name in (f'{primitive}.pt',
-                                                                   f'{primitive}.json')}
-
-
-def resolve_path(path):
-  """As given if it exists, else relative to the repository root (a moved
-  checkpoint at its new place)."""
-  if not os.path.exists(path):
-    path = MOVED_CHECKPOINTS.get(os.path.normpath(path), path)
-  if os.path.isabs(path) or os.path.exists(path):
-    return path
-  return os.path.join(REPOSITORY_ROOT, path)
 
 
 def make_options(agent_config, env):

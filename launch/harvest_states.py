@@ -16,20 +16,17 @@ A task then starts episodes from them with
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 import numpy as np
 import torch
 
-from agents import checkpoint
+from hier_composer.agents import checkpoint
 from hier_composer import start_states
-from launch import cli
-from launch import rollouts
-from launch.configs import experiment as experiment_config
-from launch.configs import tasks
+from hier_composer.launch import cli
+from hier_composer.launch import rollouts
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs import tasks
 
 flags.DEFINE_multi_string('checkpoint', None, 'Policy checkpoint(s) to roll out.',
                           required=True)
@@ -72,5 +69,10 @@ def main(argv):
   print(f'wrote {len(states)} states ({np.mean(flips):.0%} upside down) to {f.out}')
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

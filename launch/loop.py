@@ -28,15 +28,15 @@ import time
 from absl import logging
 import torch
 
-from agents import checkpoint
-from agents.core import Transition
-from agents.observations import describe_environment
-from launch import factory
-from launch import rollouts
-from launch import run_folder
-from launch.configs import experiment as experiment_config
-from launch.configs.experiment import ConfigError
-from launch.run_folder import RunFolderError
+from hier_composer.agents import checkpoint
+from hier_composer.agents.core import Transition
+from hier_composer.agents.observations import describe_environment
+from hier_composer.launch import factory
+from hier_composer.launch import rollouts
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs.experiment import ConfigError
+from hier_composer.launch.run_folder import RunFolderError
 
 RESUMABLE_KEYS = ('total_steps',)  # may change on --resume (and only grow)
 

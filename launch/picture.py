@@ -11,15 +11,12 @@ enough to show the first few features.
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 
 import hier_composer
 from hier_composer import render
-from launch import cli
+from hier_composer.launch import cli
 
 flags.DEFINE_string('task', 'obstacles', 'Task to picture.')
 flags.DEFINE_string('out', None, 'Write the picture here (.png).', required=True)
@@ -41,5 +38,10 @@ def main(argv):
   print(f'wrote {f.out}')
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

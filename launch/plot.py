@@ -121,5 +121,10 @@ def main():
   print(f'wrote {args.out}')
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   main()
+
+
+if __name__ == '__main__':
+  run()

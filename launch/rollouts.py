@@ -9,16 +9,16 @@ import os
 
 import numpy as np
 
-from agents import checkpoint
-from agents.observations import describe_environment
-from agents.options import OptionEnvironment
+from hier_composer.agents import checkpoint
+from hier_composer.agents.observations import describe_environment
+from hier_composer.agents.options import OptionEnvironment
 import hier_composer
 from hier_composer import render
 from hier_composer import start_states
 from hier_composer.environment import Environment
-from launch import factory
-from launch.configs import experiment as experiment_config
-from launch.configs import tasks
+from hier_composer.launch import factory
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs import tasks
 
 
 def episode_metrics(env):

@@ -26,7 +26,7 @@ import json
 import os
 import socket
 
-from agents import checkpoint
+from hier_composer.agents import checkpoint
 
 CONFIG = 'config.json'
 COMMAND = 'command.txt'

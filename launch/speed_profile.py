@@ -16,17 +16,14 @@ option spent them. Deterministic episodes, seeded like launch/evaluate.py's.
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 import torch
 
-from launch import cli
-from launch import rollouts
-from launch import run_folder
-from launch.configs import experiment as experiment_config
+from hier_composer.launch import cli
+from hier_composer.launch import rollouts
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
 
 flags.DEFINE_string('checkpoint', None, 'Checkpoint to profile.', required=True)
 flags.DEFINE_string('task', None, 'A course task (default: the checkpoint\'s).')
@@ -70,5 +67,10 @@ def profile_table(summary):
   return '\n'.join(lines) + '\n'
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

@@ -44,22 +44,19 @@ import shlex
 import sys
 import traceback
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 from absl import logging
 
 from hier_composer import check_settings
 from hier_composer import LAYOUTS
-from launch import cli
-from launch import factory
-from launch import loop
-from launch import rollouts
-from launch import run_folder
-from launch.configs import experiment as experiment_config
-from launch.configs.experiment import ConfigError
+from hier_composer.launch import cli
+from hier_composer.launch import factory
+from hier_composer.launch import loop
+from hier_composer.launch import rollouts
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs.experiment import ConfigError
 
 RUN_SPEC = 'run.json'
 
@@ -197,7 +194,7 @@ def run_status(sweep, run_dir, total_steps):
   many of the sweep's final evaluations it has, the env steps of its logged
   episodes (a resume continues from the last checkpoint, which may be behind
   them) and its last evaluation during training."""
-  from launch import plot  # pylint: disable=g-import-not-at-top  (matplotlib)
+  from hier_composer.launch import plot  # pylint: disable=g-import-not-at-top  (matplotlib)
   def last_point(train):
     exists = os.path.exists(os.path.join(
         run_dir, run_folder.EPISODES_CSV if train else run_folder.EVAL_CSV))
@@ -350,5 +347,10 @@ def main(argv):
   print(f'{sweep_dir}: all runs finished')
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

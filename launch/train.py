@@ -18,19 +18,15 @@ import os
 import shlex
 import sys
 
-# Runnable as a script from a checkout: the repository root on the path.
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-# pylint: disable=wrong-import-position
 from absl import app
 from absl import flags
 from absl import logging
 from ml_collections import config_flags
 
 import hier_composer
-from launch import cli
-from launch import loop
-from launch.configs import experiment as experiment_config
+from hier_composer.launch import cli
+from hier_composer.launch import loop
+from hier_composer.launch.configs import experiment as experiment_config
 
 
 def _initial_config():
@@ -74,5 +70,10 @@ def main(argv):
         f"over {summary['episodes']} episodes after {summary['steps']} env steps")
 
 
-if __name__ == '__main__':
+def run():
+  """The console command's entry point."""
   app.run(main)
+
+
+if __name__ == '__main__':
+  run()

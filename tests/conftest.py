@@ -4,11 +4,10 @@ import os
 
 os.environ.setdefault('OMP_NUM_THREADS', '1')
 
-# pylint: disable=wrong-import-position
 import pytest
 
-from launch import loop
-from launch.configs import experiment as experiment_config
+from hier_composer.launch import loop
+from hier_composer.launch.configs import experiment as experiment_config
 
 
 def tiny_config(task='run', agent='ddpg', steps=300, **task_overrides):

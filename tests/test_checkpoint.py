@@ -7,7 +7,7 @@ import os
 import pytest
 import torch
 
-from agents import checkpoint
+from hier_composer.agents import checkpoint
 
 ENV = {'observation': {'keys': ['a'], 'shapes': {'a': [3]}},
        'action': {'kind': 'discrete', 'num_values': 2}}

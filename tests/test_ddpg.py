@@ -5,10 +5,10 @@ import pytest
 import torch
 
 import hier_composer
-from agents import compiled_update
-from agents.ddpg import DDPG
-from launch import rollouts
-from launch.configs import ddpg as ddpg_config
+from hier_composer.agents import compiled_update
+from hier_composer.agents.ddpg import DDPG
+from hier_composer.launch import rollouts
+from hier_composer.launch.configs import ddpg as ddpg_config
 from tests.test_dqn import _train
 
 
@@ -105,7 +105,7 @@ def test_non_finite_loss_stops_with_a_clear_error():
 
 
 def test_random_steps_after_reset_begin_every_training_episode():
-  from agents.core import Transition  # pylint: disable=g-import-not-at-top
+  from hier_composer.agents.core import Transition  # pylint: disable=g-import-not-at-top
   from tests.toy_envs import PointTarget  # pylint: disable=g-import-not-at-top
   env = PointTarget(seed=0, episode_length=5)
   # No other exploration: the policy's own actions are its greedy ones.

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from agents.core import Transition
-from agents.dqn import DQN
-from launch.configs import dqn as dqn_config
-from launch import rollouts
+from hier_composer.agents.core import Transition
+from hier_composer.agents.dqn import DQN
+from hier_composer.launch.configs import dqn as dqn_config
+from hier_composer.launch import rollouts
 from tests.toy_envs import Chain, PointTarget
 
 

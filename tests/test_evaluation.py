@@ -10,12 +10,12 @@ import time
 import pytest
 from PIL import Image
 
-from agents import checkpoint
-from launch import rollouts
-from launch import loop
-from launch import cli
-from launch import export
-from launch.configs.experiment import ConfigError
+from hier_composer.agents import checkpoint
+from hier_composer.launch import rollouts
+from hier_composer.launch import loop
+from hier_composer.launch import cli
+from hier_composer.launch import export
+from hier_composer.launch.configs.experiment import ConfigError
 from tests.conftest import tiny_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

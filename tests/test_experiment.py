@@ -11,13 +11,13 @@ import time
 import pytest
 import torch
 
-from agents import checkpoint
-from launch import cli
-from launch import factory
-from launch.configs.experiment import ConfigError
-from launch import loop
-from launch import run_folder
-from launch.configs import experiment as experiment_config
+from hier_composer.agents import checkpoint
+from hier_composer.launch import cli
+from hier_composer.launch import factory
+from hier_composer.launch.configs.experiment import ConfigError
+from hier_composer.launch import loop
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs import experiment as experiment_config
 from tests.conftest import tiny_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -7,10 +7,9 @@ import pytest
 gymnasium = pytest.importorskip('gymnasium')
 pytest.importorskip('shimmy')
 
-from gymnasium.utils import env_checker  # pylint: disable=wrong-import-position
-
-import hier_composer  # pylint: disable=wrong-import-position
-from hier_composer import gymnasium_envs  # pylint: disable=wrong-import-position
+from gymnasium.utils import env_checker
+import hier_composer
+from hier_composer import gymnasium_envs
 
 
 @pytest.mark.parametrize('env_id', gymnasium_envs.ENV_IDS)

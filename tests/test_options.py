@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 import hier_composer
-from agents import checkpoint
-from agents.options import Option
-from agents.options import OptionEnvironment
-from launch import rollouts
-from launch import loop
-from agents.dqn import DQN
-from launch.configs import dqn as dqn_config
+from hier_composer.agents import checkpoint
+from hier_composer.agents.options import Option
+from hier_composer.agents.options import OptionEnvironment
+from hier_composer.launch import rollouts
+from hier_composer.launch import loop
+from hier_composer.agents.dqn import DQN
+from hier_composer.launch.configs import dqn as dqn_config
 from tests.conftest import tiny_config
 from tests.toy_envs import Chain
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from launch import plot
+from hier_composer.launch import plot
 
 
 def _fake_run(path, steps, returns):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import torch
 
-from agents.replay import ReplayBuffer
+from hier_composer.agents.replay import ReplayBuffer
 
 
 def test_ring_buffer_overwrites_the_oldest():

@@ -5,16 +5,16 @@ import numpy as np
 import pytest
 import torch
 
-from agents import checkpoint
-from agents.core import Transition
-from agents.observations import ObservationFlattener
-from agents.residual import Residual
-from launch import export
-from launch import factory
-from launch import loop
-from launch import rollouts
-from launch.configs import dqn_meta
-from launch.configs import experiment as experiment_config
+from hier_composer.agents import checkpoint
+from hier_composer.agents.core import Transition
+from hier_composer.agents.observations import ObservationFlattener
+from hier_composer.agents.residual import Residual
+from hier_composer.launch import export
+from hier_composer.launch import factory
+from hier_composer.launch import loop
+from hier_composer.launch import rollouts
+from hier_composer.launch.configs import dqn_meta
+from hier_composer.launch.configs import experiment as experiment_config
 from hier_composer import validation
 from tests import toy_envs
 

@@ -9,11 +9,11 @@ import time
 import pytest
 import torch
 
-from agents import checkpoint
-from launch import loop
-from launch import run_folder
-from launch.configs.experiment import ConfigError
-from launch.run_folder import RunFolderError
+from hier_composer.agents import checkpoint
+from hier_composer.launch import loop
+from hier_composer.launch import run_folder
+from hier_composer.launch.configs.experiment import ConfigError
+from hier_composer.launch.run_folder import RunFolderError
 from tests.conftest import tiny_config
 from tests.test_experiment import _train
 

@@ -5,7 +5,7 @@ import pytest
 
 import hier_composer
 from hier_composer import start_states
-from launch import rollouts
+from hier_composer.launch import rollouts
 
 _NUM_JOINTS = 9
 
@@ -118,8 +118,8 @@ def test_harvested_states_restart_the_cheetah_where_the_policy_was(tmp_path):
 
 
 def test_only_the_training_environment_starts_from_the_states(tmp_path):
-  from launch import factory  # pylint: disable=g-import-not-at-top
-  from launch.configs import experiment as experiment_config  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch import factory  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch.configs import experiment as experiment_config  # pylint: disable=g-import-not-at-top
   config = experiment_config.get_config('rough', 'ddpg')
   config.task.start_states = _write(tmp_path / 'states.npz', [_upside_down_state()])
   config.task.start_state_probability = 1.0
@@ -145,7 +145,7 @@ def test_an_evaluation_can_start_from_the_states(tiny_ddpg_run, tmp_path):
 
 
 def test_an_evaluation_from_start_states_needs_them(tiny_ddpg_run):
-  from launch.configs import experiment as experiment_config  # pylint: disable=g-import-not-at-top
+  from hier_composer.launch.configs import experiment as experiment_config  # pylint: disable=g-import-not-at-top
   with pytest.raises(experiment_config.ConfigError,
                      match="from_start_states: task 'rough' has start_states='', "
                      "start_state_probability=0.0: expected"):

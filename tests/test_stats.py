@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from launch import stats
+from hier_composer.launch import stats
 
 
 def test_iqm_trims_a_quarter_each_side():

@@ -12,12 +12,12 @@ import time
 
 import pytest
 
-from launch import factory
-from launch import run_folder
-from launch import sweep
-from launch.configs import experiment as experiment_config
-from launch.sweeps import ADAPTATION_ARMS
-from launch.sweeps import COURSE_BASELINE
+from hier_composer.launch import factory
+from hier_composer.launch import run_folder
+from hier_composer.launch import sweep
+from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.sweeps import ADAPTATION_ARMS
+from hier_composer.launch.sweeps import COURSE_BASELINE
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SMOKE = os.path.join(ROOT, 'launch', 'sweeps', 'smoke.py')

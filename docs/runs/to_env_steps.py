@@ -22,10 +22,7 @@ import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-
-# pylint: disable=wrong-import-position
-from launch import run_folder
+from hier_composer.launch import run_folder
 
 LOOP_STEP_KEYS = ('total_steps', 'eval_every', 'checkpoint_every', 'log_every')
 

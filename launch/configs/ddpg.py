@@ -5,10 +5,11 @@ import os
 import ml_collections
 from ml_collections import config_dict
 
-from agents import compiled_update
-from agents.ddpg import EXPLORATION
+from hier_composer.agents import compiled_update
+from hier_composer.agents.ddpg import EXPLORATION
+from hier_composer import paths
 from hier_composer import validation as v
-from launch import configs
+from hier_composer.launch import configs
 
 
 def get_config():
@@ -86,9 +87,9 @@ def check(config, prefix='config.agent'):
   configs.check_batch_fits(config, prefix)
   check_compiler(config, prefix)
   if config.warm_start:
-    from launch import factory  # pylint: disable=g-import-not-at-top  (factory imports this)
-    if not os.path.isfile(factory.resolve_path(config.warm_start)):
-      raise v.ConfigError(f'{prefix}.warm_start={config.warm_start}: no such checkpoint')
+    if not os.path.isfile(paths.resolve_path(config.warm_start)):
+      raise v.ConfigError(f'{prefix}.warm_start={config.warm_start}: no such checkpoint '
+                          f'({paths.where_expected(config.warm_start)})')
 
 
 def check_compiler(config, prefix):

@@ -4,7 +4,7 @@ import ml_collections
 from ml_collections import config_dict
 
 from hier_composer import validation as v
-from launch import configs
+from hier_composer.launch import configs
 
 
 def get_config():

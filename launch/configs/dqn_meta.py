@@ -9,12 +9,15 @@ taken from the repository root when they do not exist from the working
 directory.
 """
 
+import os
+
 import ml_collections
 
+from hier_composer import paths
 from hier_composer import validation as v
-from launch import configs
-from launch.configs import ddpg
-from launch.configs import dqn
+from hier_composer.launch import configs
+from hier_composer.launch.configs import ddpg
+from hier_composer.launch.configs import dqn
 
 
 # The report's flat-ground primitives (its experiment, Table 1); the
@@ -149,6 +152,12 @@ def check(config, prefix='config.agent'):
   if config.finetune.enabled and config.residual.enabled:
     raise v.ConfigError(f'{prefix}.finetune.enabled=True and {prefix}.residual.enabled=True: '
                         'expected at most one (the residual corrects frozen options)')
+  if not config.option_paths:
+    raise v.ConfigError(f'{prefix}.option_paths=(): expected at least one option checkpoint')
+  for path in config.option_paths:
+    if not os.path.isfile(paths.resolve_path(path)):
+      raise v.ConfigError(f'{prefix}.option_paths: {path}: no such checkpoint '
+                          f'({paths.where_expected(path)})')
 
 
 def experiment_overrides():

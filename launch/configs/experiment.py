@@ -12,8 +12,8 @@ import ml_collections
 import hier_composer
 from hier_composer import validation as v
 from hier_composer.validation import ConfigError
-from launch import factory
-from launch.configs import tasks
+from hier_composer.launch import factory
+from hier_composer.launch.configs import tasks
 
 MATMUL_PRECISIONS = ('highest', 'high', 'medium')
 # The seeds of evaluations outside training, named once: launch/evaluate.py

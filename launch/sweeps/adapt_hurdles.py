@@ -4,7 +4,7 @@ from-scratch arm took TD3's switches), and the frozen meta-controller
 trained on random layouts (on the fixed layouts of other layout seeds the
 one trained on the fixed layout keeps 31% and 73% of its return)."""
 
-from launch.sweeps import adaptation
+from hier_composer.launch.sweeps import adaptation
 
 
 def get_sweep():

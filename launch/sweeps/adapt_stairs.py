@@ -1,6 +1,6 @@
 """The adaptation benchmark on `stairs` (launch.sweeps.adaptation)."""
 
-from launch.sweeps import adaptation
+from hier_composer.launch.sweeps import adaptation
 
 
 def get_sweep():

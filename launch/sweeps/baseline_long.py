@@ -11,7 +11,7 @@ from its 300k env steps to the same run. Its updates are compiled
 (`compile_update`, a speed setting: the same updates, about 10% faster
 here; a run begun without it goes on with it)."""
 
-from launch.sweeps import baseline_td3
+from hier_composer.launch.sweeps import baseline_td3
 
 HIERARCHY_TOTAL_ENV_STEPS = 1_160_000 + 200_000
 

@@ -7,8 +7,8 @@ compared with. fp32 matmuls, as the Table 1 runs."""
 
 import ml_collections
 
-from launch.sweeps import TD3_SWITCHES
-from launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps import TD3_SWITCHES
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
 
 
 def get_sweep():

@@ -26,8 +26,8 @@ fp32 matmuls, as the runs it is compared with.
 
 import ml_collections
 
-from launch.configs.dqn_meta import ROUGH_600K_LIBRARY
-from launch.sweeps import TD3_SWITCHES
+from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from hier_composer.launch.sweeps import TD3_SWITCHES
 
 RUNNER = ROUGH_600K_LIBRARY[0]
 LIBRARY_SEEDS = (1, 2)

@@ -2,7 +2,7 @@
 variant b): 5 seeds on the training course, 100k env steps (10k meta
 steps, half the frozen runs' budget), evaluated like Table 1."""
 
-from launch.sweeps import meta_variant
+from hier_composer.launch.sweeps import meta_variant
 
 
 def get_sweep():

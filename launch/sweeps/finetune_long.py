@@ -1,7 +1,7 @@
 """Fine-tuned options at the frozen runs' budget: 200k env steps (20k meta
 steps) instead of finetune.py's 100k; otherwise the same sweep."""
 
-from launch.sweeps import finetune
+from hier_composer.launch.sweeps import finetune
 
 
 def get_sweep():

@@ -2,7 +2,7 @@
 every 5 env steps instead of 10; 5 seeds on the training course, 200k env
 steps (40k meta steps, the frozen runs' budget), evaluated like Table 1."""
 
-from launch.sweeps import meta_variant
+from hier_composer.launch.sweeps import meta_variant
 
 
 def get_sweep():

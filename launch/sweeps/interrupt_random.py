@@ -1,7 +1,7 @@
 """Interruptible options trained on random layouts: interrupt.py's sweep
 with a new course every episode, as Table 1's random-layout runs."""
 
-from launch.sweeps import interrupt
+from hier_composer.launch.sweeps import interrupt
 
 
 def get_sweep():

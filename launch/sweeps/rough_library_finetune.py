@@ -2,9 +2,9 @@
 meta-controller learns (`finetune.enabled`): 5 seeds per training layout,
 200k env steps each."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 
 def get_sweep():

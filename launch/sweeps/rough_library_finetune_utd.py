@@ -7,9 +7,9 @@ as it does at 1 per step, so here the actors start after half as many of
 their option's env steps (2,500). Run for seed 0 only (session 10): it
 returned less than the default's seed 0 for twice the compute."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 
 def get_sweep():

@@ -5,9 +5,9 @@ evaluations run the report's task, without the termination, so their returns
 compare with every other row; the evaluations during training (eval.csv)
 keep it."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 
 # Training: a fall ends the episode at this cost; evaluation: the report's task.

@@ -5,9 +5,9 @@ seeds, 200k env steps each), with a fourth option, `get_up`, trained on
 uprightness). On the training course only: the ablation table compares it
 with the rough library's row there."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 GET_UP = 'checkpoints/rough/get_up.pt'
 

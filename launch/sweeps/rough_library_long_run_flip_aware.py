@@ -5,8 +5,8 @@ rough_library_flip_aware.py did for the library before it. 5 seeds on the
 training course; the final evaluations run the report's task, without the
 termination, so their returns compare with every other row."""
 
-from launch.sweeps import rough_library_flip_aware
-from launch.sweeps import rough_library_long_run
+from hier_composer.launch.sweeps import rough_library_flip_aware
+from hier_composer.launch.sweeps import rough_library_long_run
 
 
 def get_sweep():

@@ -8,7 +8,7 @@ the training course; the final evaluations run the report's task, without
 the cost, so their returns compare with every other row; the evaluations
 during training (eval.csv) keep it."""
 
-from launch.sweeps import rough_library_long_run
+from hier_composer.launch.sweeps import rough_library_long_run
 
 FLIP_COST_TRAINING = {'flip_penalty': 100.0}
 REPORT_TASK_EVALUATION = {'flip_penalty': 0.0}

@@ -4,7 +4,7 @@ episode: 5 seeds each, 200k env steps of the meta-controller's own,
 evaluated like the training-course runs; against rough_library.py's and
 rough_library_finetune.py's random-layout rows."""
 
-from launch.sweeps import rough_library_long_run
+from hier_composer.launch.sweeps import rough_library_long_run
 
 
 def get_sweep():

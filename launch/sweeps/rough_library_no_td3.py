@@ -6,9 +6,9 @@ at the first blocks) in about 45% of its env steps and flips near blocks
 more often than elsewhere: this row says what the flat runner buys and
 what it costs."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 WITHOUT_TD3 = tuple(p for p in LIBRARY if not p.endswith('run_td3.pt'))
 

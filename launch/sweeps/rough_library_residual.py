@@ -8,9 +8,9 @@ from all of them (one update per env step, as fine-tuning), with a fresh
 critic and a correction of at most a quarter of the action range
 (`residual.scale=0.5` half ranges)."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 
 def get_sweep():

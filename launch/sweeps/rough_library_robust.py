@@ -6,9 +6,9 @@ after each reset, as Lee et al. 2019 made their primitives robust
 (checkpoints/rough/run_rough_robust.json). On the training course only:
 the ablation table compares it with the rough library's row there."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 ROBUST_LIBRARY = tuple(p.replace('run_rough.pt', 'run_rough_robust.pt') for p in LIBRARY)
 

@@ -4,9 +4,9 @@ the same recipe trained with half its episodes starting from harvested
 states (checkpoints/rough/run_rough_ss.json). On the training course only:
 the ablation table compares it with the rough library's row there."""
 
-from launch.sweeps import meta_variant
-from launch.sweeps.rough_library import EVALUATE_ON
-from launch.sweeps.rough_library import LIBRARY
+from hier_composer.launch.sweeps import meta_variant
+from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
+from hier_composer.launch.sweeps.rough_library import LIBRARY
 
 START_STATE_LIBRARY = tuple(p.replace('run_rough.pt', 'run_rough_ss.pt') for p in LIBRARY)
 
