@@ -21,6 +21,7 @@ import io
 import json
 import os
 import pickle
+import re
 import zipfile
 
 import numpy as np
@@ -63,8 +64,18 @@ def load(path, agent=None, env=None):
     raise CheckpointError(f'checkpoint {path}: no such file')
   try:
     payload = torch.load(path, map_location='cpu', weights_only=True)
-  except (RuntimeError, EOFError, pickle.UnpicklingError, zipfile.BadZipFile) as e:
+  except pickle.UnpicklingError as e:
+    if 'weights only load failed' in str(e).lower():
+      refused = re.search(r'unsupported (GLOBAL|global) ([\w.]+)', str(e))
+      what = f' ({refused.group(2)})' if refused else ''
+      raise CheckpointError(
+          f'checkpoint {path}: holds objects other than tensors and plain data{what}; '
+          'refused for safety, nothing in it was run (a hier-composer checkpoint holds '
+          'only tensors, numbers, strings, lists and dicts)') from None
     raise CheckpointError(f'checkpoint {path}: unreadable or truncated ({e})') from None
+  except (RuntimeError, EOFError, zipfile.BadZipFile) as e:
+    reason = str(e).split('.')[0]
+    raise CheckpointError(f'checkpoint {path}: unreadable or truncated ({reason})') from None
   if not isinstance(payload, dict) or payload.get('format') != FORMAT:
     raise CheckpointError(f'checkpoint {path}: not a {FORMAT} checkpoint')
   if agent is not None and payload['agent'] != agent:

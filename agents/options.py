@@ -222,7 +222,7 @@ class OptionEnvironment(dm_env.Environment):
   def step(self, action):
     if self._timestep is None or self._timestep.last():
       return self.reset()
-    action = int(action)
+    action = self._option_index(action)
     steps = self._steps_per_option
     if self._interrupt_every:
       if action != self._active or self._elapsed >= self._steps_per_option:
@@ -258,6 +258,16 @@ class OptionEnvironment(dm_env.Environment):
       self._flips_at_switch += self._env.flips - flips_before
     step_type = dm_env.StepType.LAST if self._timestep.last() else dm_env.StepType.MID
     return dm_env.TimeStep(step_type, total, discount, self._observation())
+
+  def _option_index(self, action):
+    """`action` as an option index, checked against the DiscreteArray spec."""
+    count = len(self._options)
+    value = np.asarray(action)
+    if (value.shape == () and np.issubdtype(value.dtype, np.integer)
+        and 0 <= int(value) < count):
+      return int(value)
+    raise ValueError(f'option {action!r}: expected an integer in [0, {count}), '
+                     f'one of the {count} options')
 
   def observation_spec(self):
     spec = dict(self._env.observation_spec())

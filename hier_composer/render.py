@@ -11,6 +11,9 @@ import numpy as np
 from PIL import Image
 
 
+GIF_COLORS = 128  # palette entries of each GIF frame (at most 256)
+
+
 def course_frame(env, height=240, width=640, distance=7.0, elevation=-12.0,
                  lookahead=3.0):
   """One RGB frame from the side: the cheetah and the blocks ahead of it.
@@ -32,7 +35,11 @@ def save_animation(frames, path, fps=20):
     raise ValueError(f'no frames to write to {path}')
   if not str(path).endswith('.gif'):
     raise ValueError(f'animation path {path!r}: expected a .gif file name')
-  images = [Image.fromarray(np.asarray(f, dtype=np.uint8)) for f in frames]
+  # An adaptive palette per frame without dithering: dithering's noise is
+  # what makes a rendered GIF large.
+  images = [Image.fromarray(np.asarray(f, dtype=np.uint8)).convert(
+      'P', palette=Image.Palette.ADAPTIVE, colors=GIF_COLORS, dither=Image.Dither.NONE)
+            for f in frames]
   os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
   tmp = f'{path}.tmp'
   images[0].save(tmp, format='GIF', save_all=True, append_images=images[1:],

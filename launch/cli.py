@@ -10,6 +10,7 @@ keeps its traceback.
 import contextlib
 import os
 import sys
+import tempfile
 
 from hier_composer.agents.checkpoint import CheckpointError
 from hier_composer.agents.observations import ObservationKeyError
@@ -46,25 +47,32 @@ def check_override_keys(config):
 
 
 def check_writable(flag, path):
-  """Raises ConfigError unless `path` can be created (its folder exists or
-  can be made, and is writable)."""
-  folder = os.path.dirname(os.path.abspath(path))
-  existing = folder
-  while not os.path.exists(existing):
-    existing = os.path.dirname(existing)
+  """Raises ConfigError unless a file `path` can be created: a scratch file
+  is made (and removed) in its folder, or in the nearest existing folder
+  above it when the folder is still to be made."""
   if os.path.isdir(path):
     raise ConfigError(f'{flag}={path}: is a folder, expected a file name')
-  if not os.path.isdir(existing) or not os.access(existing, os.W_OK):
-    raise ConfigError(f'{flag}={path}: cannot write into {existing}')
+  existing = os.path.dirname(os.path.abspath(path))
+  while not os.path.exists(existing):
+    existing = os.path.dirname(existing)
+  if not os.path.isdir(existing):
+    raise ConfigError(f'{flag}={path}: {existing} is not a folder')
+  try:
+    with tempfile.TemporaryFile(dir=existing):
+      pass
+  except OSError as e:
+    raise ConfigError(f'{flag}={path}: cannot write into {existing} ({e.strerror})') from None
 
 
-def check_evaluation_outputs(episodes, json_path, gif_path, gif_every):
+def check_evaluation_outputs(episodes, json_path, gif_path, gif_every, gif_width=None):
   """Raises ConfigError for an evaluation that could not write its results
   (checked before its first episode)."""
   if episodes < 1:
     raise ConfigError(f'--episodes={episodes}: expected >= 1')
   if gif_every < 1:
     raise ConfigError(f'--gif_every={gif_every}: expected >= 1')
+  if gif_width is not None and gif_width < 16:
+    raise ConfigError(f'--gif_width={gif_width}: expected >= 16 pixels')
   if gif_path and not gif_path.endswith('.gif'):
     raise ConfigError(f'--gif={gif_path}: expected a .gif file name')
   for flag, out in (('--json', json_path), ('--gif', gif_path)):

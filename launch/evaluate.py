@@ -64,7 +64,10 @@ flags.DEFINE_bool('from_start_states', False, 'Begin the episodes as the task\'s
                   'start-state settings say (--config.task.start_states, '
                   '--config.task.start_state_probability), not standing: the '
                   'evaluation of a skill meant to start elsewhere, e.g. getting up.')
-flags.DEFINE_integer('gif_every', 2, 'Render every n-th control step into the GIF.')
+flags.DEFINE_integer('gif_every', rollouts.GIF_EVERY,
+                     'Render every n-th control step into the GIF.')
+flags.DEFINE_integer('gif_width', rollouts.GIF_WIDTH, 'Width of the GIF in pixels '
+                     '(its height is 3/8 of it).')
 flags.DEFINE_float('gif_seconds', None, 'Only the first this many seconds of the episode '
                    'go into the GIF (default: all of it).')
 _CONFIG = config_flags.DEFINE_config_dict('config', _initial_config())
@@ -78,16 +81,20 @@ def main(argv):
   if f.layout:
     overrides['layout'] = f.layout
   with cli.one_line_errors():
-    cli.check_evaluation_outputs(f.episodes, f.json, f.gif, f.gif_every)
+    cli.check_evaluation_outputs(f.episodes, f.json, f.gif, f.gif_every, f.gif_width)
     summary = rollouts.evaluate_checkpoint(f.checkpoint, f.episodes, f.seed, f.task,
                                            overrides, gif=f.gif, gif_every=f.gif_every,
-                                           gif_seconds=f.gif_seconds,
+                                           gif_seconds=f.gif_seconds, gif_width=f.gif_width,
                                            from_start_states=f.from_start_states)
   for key, value in summary.items():
     if key != 'returns':
       print(f'{key:>22s}: {value}')
   if f.json:
     run_folder.write_json(f.json, summary)
+    print(f'{"json":>22s}: wrote {os.path.abspath(f.json)}')
+  if f.gif:
+    size = os.path.getsize(f.gif) / 2**20
+    print(f'{"gif":>22s}: wrote {os.path.abspath(f.gif)} ({size:.1f} MB)')
 
 
 def run():

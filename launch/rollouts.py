@@ -148,25 +148,35 @@ class StepRecorder:
       self._record(self.low_level)
 
 
-class FrameRecorder(StepRecorder):
-  """Frames of the first episode at every `every`-th env step, up to
-  `seconds` of it."""
+# The GIF of an evaluation: every GIF_EVERY-th control step, GIF_WIDTH
+# pixels wide (the course frame's 8:3), a file of a few MB for a whole
+# 1000-step episode.
+GIF_EVERY = 4
+GIF_WIDTH = 480
 
-  def __init__(self, env, every=2, seconds=None):
+
+class FrameRecorder(StepRecorder):
+  """Frames (`width` pixels wide, 8:3) of the first episode at every
+  `every`-th env step, up to `seconds` of it."""
+
+  def __init__(self, env, every=GIF_EVERY, seconds=None, width=GIF_WIDTH):
     self.frames = []
+    height = max(2, int(round(width * 3 / 8)))
     super().__init__(env, lambda low_level, _: self.frames.append(
-        render.course_frame(low_level)), every, seconds, episodes=(0,))
+        render.course_frame(low_level, height=height, width=width)), every, seconds,
+                     episodes=(0,))
 
   def fps(self):
     return max(1, int(round(1 / (self.low_level.control_timestep() * self._every))))
 
 
 def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,
-                        gif=None, gif_every=2, gif_seconds=None, from_start_states=False):
+                        gif=None, gif_every=GIF_EVERY, gif_seconds=None, gif_width=GIF_WIDTH,
+                        from_start_states=False):
   """Evaluates checkpoint `path` for `episodes` episodes; with `gif`, writes
   the first episode as an animation. Returns the summary with the returns."""
   agent, env, config = load_agent(path, task_name, task_overrides, seed, from_start_states)
-  recorder = FrameRecorder(env, gif_every, gif_seconds) if gif else None
+  recorder = FrameRecorder(env, gif_every, gif_seconds, gif_width) if gif else None
   result = evaluate(env, agent, episodes, on_step=recorder.on_step if gif else None)
   if gif:
     render.save_animation(recorder.frames, gif, fps=recorder.fps())

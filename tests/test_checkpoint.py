@@ -3,6 +3,7 @@
 import hashlib
 import json
 import os
+import pickle
 
 import pytest
 import torch
@@ -46,16 +47,21 @@ def test_missing_truncated_and_mismatched_files_name_the_problem(tmp_path):
 def test_code_in_a_pickle_is_refused(tmp_path):
   class Evil:
     def __reduce__(self):
-      return (os.system, ('echo pwned',))
+      return (os.system, (f'touch {tmp_path / "pwned"}',))
   torch.save({'format': checkpoint.FORMAT, 'x': Evil()}, tmp_path / 'evil.pt')
-  with pytest.raises(checkpoint.CheckpointError, match='unreadable'):
+  with pytest.raises(checkpoint.CheckpointError) as raised:
     checkpoint.load(tmp_path / 'evil.pt')
+  message = str(raised.value)
+  assert 'evil.pt: holds objects other than tensors and plain data (posix.system)' in message
+  assert 'refused for safety' in message
+  assert 'weights_only' not in message and '\n' not in message
+  assert not (tmp_path / 'pwned').exists()
 
 
 def test_a_failed_write_keeps_the_previous_checkpoint(tmp_path):
   path = tmp_path / 'c.pt'
   checkpoint.save(path, _payload())
-  with pytest.raises(Exception):
+  with pytest.raises((AttributeError, pickle.PicklingError), match='lambda'):
     checkpoint.save(path, {'agent': 'dqn', 'bad': lambda: None})
   assert checkpoint.load(path)['progress']['step'] == 5
   assert os.listdir(tmp_path) == ['c.pt']

@@ -15,7 +15,8 @@ from hier_composer import gymnasium_envs
 @pytest.mark.parametrize('env_id', gymnasium_envs.ENV_IDS)
 def test_every_id_passes_gymnasium_checks_and_renders(env_id):
   env = gymnasium.make(env_id, render_mode='rgb_array', time_limit=1.0)
-  env_checker.check_env(env.unwrapped, skip_render_check=True)
+  env_checker.check_env(env.unwrapped)   # every advertised render mode included
+  assert env.spec.max_episode_steps == 20
   observation, _ = env.reset(seed=0)
   assert isinstance(env.observation_space, gymnasium.spaces.Box)
   assert observation.shape == env.observation_space.shape
@@ -23,6 +24,40 @@ def test_every_id_passes_gymnasium_checks_and_renders(env_id):
   frame = env.render()
   assert frame.shape == (240, 320, 3) and frame.std() > 0
   env.close()
+
+
+def test_episodes_truncate_where_the_spec_says():
+  env = gymnasium.make('hier_composer/Run-v0')
+  assert env.spec.max_episode_steps == 1000
+  env = gymnasium.make('hier_composer/Run-v0', time_limit=2.0)
+  assert env.spec.max_episode_steps == 40
+  env.reset(seed=0)
+  for step in range(1, 41):
+    _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+    assert not terminated and truncated == (step == 40), step
+
+
+def test_multi_camera_tiles_every_camera_and_human_is_not_offered():
+  env = gymnasium.make('hier_composer/Run-v0', render_mode='multi_camera', time_limit=1.0)
+  env.reset(seed=0)
+  cameras = env.unwrapped._env.physics.model.ncam
+  columns = int(np.ceil(np.sqrt(cameras)))
+  rows = int(np.ceil(cameras / columns))
+  assert env.render().shape == (rows * 240, columns * 320, 3)
+  assert 'human' not in env.metadata['render_modes']
+  with pytest.raises(ValueError, match="render_mode='human': expected None or one of"):
+    gymnasium.make('hier_composer/Run-v0', render_mode='human')
+
+
+def test_non_finite_actions_are_refused_and_huge_ones_clipped():
+  env = gymnasium.make('hier_composer/Run-v0', time_limit=1.0)
+  env.reset(seed=0)
+  action = np.zeros(6, np.float32)
+  action[[1, 4]] = np.nan, np.inf
+  with pytest.raises(ValueError, match=r'action entries \{1: nan, 4: inf\} are not finite'):
+    env.unwrapped.step(action)
+  _, reward, _, _, _ = env.unwrapped.step(np.full(6, 1e9, np.float32))
+  assert np.isfinite(reward)
 
 
 def test_ids_are_named_after_the_tasks():

@@ -49,6 +49,18 @@ REWARD_TERMS = ('forward_velocity', 'height_squared', 'vertical_velocity', 'abs_
                 'control', 'upright')
 
 
+def check_finite(action):
+  """Raises ValueError naming the NaN and infinite entries of `action` (an
+  agent that emits them has a bug; huge finite values are clipped)."""
+  action = np.asarray(action, dtype=np.float64)
+  finite = np.isfinite(action)
+  if not finite.all():
+    bad = {int(i): float(action.flat[i]) for i in np.flatnonzero(~finite)}
+    raise ValueError(f'action entries {bad} are not finite: expected finite numbers '
+                     f'for all {action.size} entries (huge values are clipped to the '
+                     'actuators\' range)')
+
+
 @dataclasses.dataclass(frozen=True)
 class RewardWeights:
   """c1..c6 of the shaped reward (see the module docstring)."""
@@ -145,6 +157,7 @@ class Locomotion(composer.Task):
     self._ctrl_range = np.array(physics.model.actuator_ctrlrange).T
 
   def before_step(self, physics, action, random_state):
+    check_finite(action)
     self._action = np.clip(action, *self._ctrl_range)
     physics.set_control(self._action)
     self._x_before = self.torso_x(physics)
