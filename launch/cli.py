@@ -56,7 +56,7 @@ def check_writable(flag, path):
   while not os.path.exists(existing):
     existing = os.path.dirname(existing)
   if not os.path.isdir(existing):
-    raise ConfigError(f'{flag}={path}: {existing} is not a folder')
+    raise ConfigError(f'{flag}={path}: cannot write into {existing} (not a folder)')
   try:
     with tempfile.TemporaryFile(dir=existing):
       pass

@@ -66,6 +66,8 @@ def _evaluate_cli(*args, timeout=120):
     (5, None, '{tmp}/file.txt/roll.gif', 'cannot write into'),
     (5, None, '{tmp}/roll.png', 'expected a .gif file name'),
     (5, '{tmp}', None, 'is a folder'),
+    (5, None, '/proc/nodir/x.gif', '--gif=/proc/nodir/x.gif: cannot write into /proc'),
+    (5, '/proc/nodir/x.json', None, '--json=/proc/nodir/x.json: cannot write into /proc'),
 ])
 def test_evaluate_checks_its_outputs(tmp_path, episodes, json_path, gif, message):
   (tmp_path / 'file.txt').write_text('not a folder')

@@ -1,6 +1,7 @@
 """The option layer: checkpoints as discrete meta actions."""
 
 import functools
+import re
 import tempfile
 import unittest
 
@@ -46,6 +47,20 @@ def test_meta_step_runs_the_option_for_n_steps_and_sums_rewards(tiny_ddpg_run):
     np.testing.assert_array_equal(ts.observation['walker/joints_pos'],
                                   twin_ts.observation['walker/joints_pos'])
   assert ts.last() and meta.low_level_steps == 40
+
+
+@pytest.mark.parametrize('action', [3, 99, -1, 1.5, 1.0, True, '1', np.array([1])])
+def test_an_option_index_outside_the_spec_is_refused(tiny_ddpg_run, action):
+  env = hier_composer.load('run', random_state=0, time_limit=1.0)
+  meta = OptionEnvironment(env, _options(tiny_ddpg_run, env, count=3), steps_per_option=5)
+  meta.reset()
+  with pytest.raises(ValueError, match=re.escape(f'option {action!r}: expected an integer '
+                                                 'in [0, 3), one of the 3 options')):
+    meta.step(action)
+  assert meta.low_level_steps == 0
+  for good in (0, np.int64(2), np.array(1, dtype=np.int32)):
+    meta.step(good)
+  assert meta.low_level_steps == 15
 
 
 def test_meta_episode_stops_early_at_the_time_limit(tiny_ddpg_run):

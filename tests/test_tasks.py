@@ -1,5 +1,6 @@
 """The tasks: dm_env conformance, timing, rewards, observations, metrics."""
 
+import re
 import unittest
 
 from dm_env import test_utils
@@ -344,3 +345,17 @@ def test_the_height_term_counts_from_the_ground_under_the_torso():
   env.step(np.zeros(6))
   z = float(task.walker.torso_height(physics))
   assert task.reward_terms(physics)['height_squared'] == pytest.approx((z - 0.3) ** 2)
+
+
+@pytest.mark.parametrize('task_name', hier_composer.ALL_TASKS)
+def test_non_finite_actions_are_refused_and_huge_ones_clipped(task_name):
+  env = hier_composer.load(task_name, time_limit=1.0, random_state=0)
+  env.reset()
+  for bad, named in (([np.nan, 0, 0, 0, 0, 0], '{0: nan}'),
+                     ([0, 0, -np.inf, 0, 0, np.inf], '{2: -inf, 5: inf}')):
+    with pytest.raises(ValueError, match=re.escape(f'action entries {named} are not finite')):
+      env.step(np.array(bad))
+  before = env.physics.data.qpos.copy()
+  timestep = env.step(np.full(6, 1e12))
+  assert np.isfinite(timestep.reward) and not np.array_equal(before, env.physics.data.qpos)
+  np.testing.assert_array_equal(env.physics.data.ctrl, env.physics.model.actuator_ctrlrange[:, 1])
