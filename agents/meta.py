@@ -90,6 +90,9 @@ too; with `config.residual.enabled`, the residual learner.
     # 'uniform': every decision draws an option uniformly at random (in
     # evaluation too) and the DQN never updates; the options still fine-tune.
     self.uniform = config.get('meta_policy', 'dqn') == 'uniform'
+    # Evaluation's own draws (uniform), reseeded for each evaluation
+    # (seed_evaluation), so that evaluating never moves training's stream.
+    self.evaluation_rng = np.random.RandomState(seed)
     self.attach(self.options, explore=True)
     self._pending = []  # (learner, its transition, its critic warm-up) not yet learned from
 
@@ -106,8 +109,13 @@ too; with `config.residual.enabled`, the residual learner.
 
   def select_action(self, observation, explore):
     if self.uniform:
-      return np.int64(self.rng.randint(self.num_actions))
+      rng = self.rng if explore else self.evaluation_rng
+      return np.int64(rng.randint(self.num_actions))
     return super().select_action(observation, explore)
+
+  def seed_evaluation(self, seed):
+    """Seeds the draws of the evaluation policy (`rollouts.evaluate`)."""
+    self.evaluation_rng.seed(seed)
 
   def observe(self, transition):
     super().observe(transition)

@@ -12,6 +12,8 @@ import os
 import sys
 import tempfile
 
+from absl import flags
+
 from hier_composer.agents.checkpoint import CheckpointError
 from hier_composer.agents.observations import ObservationKeyError
 from hier_composer.validation import ConfigError
@@ -28,6 +30,45 @@ def peek(name, default):
     if arg == f'--{name}' and i + 1 < len(sys.argv):
       return sys.argv[i + 1]
   return default
+
+
+HELP_FLAGS = ('--help', '-h', '-?', '--helpshort', '--helpfull')
+
+
+def _shown(value):
+  """A default as one types it after --config.<key>=."""
+  if isinstance(value, str):
+    return value if value else "''"
+  return repr(tuple(value)) if isinstance(value, (tuple, list)) else repr(value)
+
+
+def config_help(config, prefix='config'):
+  """The config's keys as `--config.a.b=default` lines, a section per
+  nested dict (its scalars first), in key order."""
+  scalars = [k for k in config.keys() if not hasattr(config[k], 'keys')]
+  nested = [k for k in config.keys() if hasattr(config[k], 'keys')]
+  lines = [f'  [{prefix}]'] if scalars else []
+  lines += [f'    --{prefix}.{k}={_shown(config[k])}' for k in scalars]
+  for key in nested:
+    lines += config_help(config[key], f'{prefix}.{key}')
+  return lines
+
+
+def print_help_if_asked(doc, config, flag_names):
+  """For --help (and its aliases): the module's usage, its own flags and
+  the config as a flat `--config.<key>=<default>` list grouped by section,
+  then exits 0. (absl's help would print the config as a YAML dump.)"""
+  if not any(arg in HELP_FLAGS for arg in sys.argv[1:]):
+    return
+  lines = [doc.strip(), '', 'flags:']
+  for name in flag_names:
+    flag = flags.FLAGS[name]
+    lines.append(f'  --{name}: {flag.help} (default: {flag.default!r})')
+  lines += ['', 'config (the defaults of these --task/--agent; any key overrides as '
+            '--config.<key>=<value>):']
+  lines += config_help(config)
+  print('\n'.join(lines))
+  sys.exit(0)
 
 
 def check_override_keys(config):

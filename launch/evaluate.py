@@ -99,6 +99,9 @@ def main(argv):
 
 def run():
   """The console command's entry point."""
+  cli.print_help_if_asked(__doc__, _CONFIG.default, (
+      'checkpoint', 'episodes', 'seed', 'task', 'layout', 'json', 'gif', 'gif_every',
+      'gif_width', 'gif_seconds', 'from_start_states'))
   app.run(main)
 
 

@@ -166,7 +166,8 @@ def _run_locked(config, workdir, resume, command):
   torch.manual_seed(seed)
   uses_options = factory.AGENTS[config.agent.name].uses_options
   env = factory.make_environment(config, seed, explore=True)
-  eval_env = factory.make_environment(config, seed + config.eval_seed_offset)
+  eval_seed = seed + config.eval_seed_offset
+  eval_env = factory.make_environment(config, eval_seed)
   agent = factory.make_agent(config, env, seed, also_acting_in=(eval_env,))
   env_description = describe_environment(env, factory.observation_keys(config))
 
@@ -213,7 +214,8 @@ def _run_locked(config, workdir, resume, command):
 
   def run_evaluation():
     nonlocal eval_log
-    result = rollouts.evaluate(eval_env, agent, config.eval_episodes)
+    result = rollouts.evaluate(eval_env, agent, config.eval_episodes,
+                               seed=rollouts.evaluation_seed(eval_seed, progress['step']))
     row = {'step': progress['step'], **rollouts.summarize(result)}
     if eval_log is None:
       eval_log = run_folder.CsvLog(path(run_folder.EVAL_CSV), list(row))

@@ -29,14 +29,27 @@ def episode_metrics(env):
   return {}
 
 
-def evaluate(env, agent, episodes, on_step=None):
+def evaluation_seed(seed, step):
+  """The seed of the evaluation at env step `step` of a run whose
+  evaluation environment has seed `seed`: where a run was stopped and
+  resumed does not change what its evaluations draw."""
+  return int(np.random.SeedSequence([int(seed), int(step)]).generate_state(1)[0])
+
+
+def evaluate(env, agent, episodes, on_step=None, seed=None):
   """Runs `episodes` episodes with explore=False; returns per-episode data.
 
-  `on_step(env, episode, t)`, if given, runs after the reset (t=0) and after
-  every step (rendering uses it).
+  `seed`, if given, reseeds the environment's random state (layouts, start
+  jitter) and the agent's evaluation draws (`seed_evaluation`, for agents
+  whose evaluation policy draws) first. `on_step(env, episode, t)`, if
+  given, runs after the reset (t=0) and after every step (rendering uses it).
   """
   if episodes < 1:
     raise ValueError(f'episodes={episodes}: expected >= 1')
+  if seed is not None:
+    env.random_state.seed(seed)
+    if hasattr(agent, 'seed_evaluation'):
+      agent.seed_evaluation(seed)
   returns, lengths, metrics = [], [], []
   for episode in range(episodes):
     timestep = env.reset()

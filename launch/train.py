@@ -72,6 +72,7 @@ def main(argv):
 
 def run():
   """The console command's entry point."""
+  cli.print_help_if_asked(__doc__, _CONFIG.default, ('task', 'agent', 'seed', 'workdir', 'resume'))
   app.run(main)
 
 

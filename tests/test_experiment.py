@@ -273,3 +273,19 @@ def test_warm_start_begins_from_the_checkpoints_networks_on_another_task(tmp_pat
   with pytest.raises(ConfigError, match='config.agent.warm_start=runs/nowhere.pt: no such'):
     loop.run_experiment(config, tmp_path / 'missing')
   assert not (tmp_path / 'missing').exists()
+
+
+@pytest.mark.parametrize('script,args,expected', [
+    ('train.py', ['--task=obstacles', '--agent=dqn_meta'],
+     ['  [config.agent.finetune]', '    --config.agent.finetune.enabled=False',
+      '    --config.task.layout=train', '    --config.total_steps=200000']),
+    ('evaluate.py', ['--task=gaps'], ['  [config.task]', '    --config.task.reward=dense']),
+])
+def test_help_lists_every_config_key_flat_by_section(script, args, expected):
+  done = subprocess.run([sys.executable, os.path.join(ROOT, 'launch', script), *args, '--help'],
+                        capture_output=True, text=True, timeout=120)
+  assert done.returncode == 0, done.stderr[-1000:]
+  lines = done.stdout.splitlines()
+  for line in expected:
+    assert line in lines, line
+  assert 'ConfigDict instance' not in done.stdout and '!!python' not in done.stdout

@@ -171,3 +171,27 @@ def test_leftover_temporary_files_are_removed_and_commands_recorded(tmp_path):
   assert (workdir / run_folder.COMMAND).read_text().splitlines() == [
       'python launch/train.py a', 'python launch/train.py a --resume']
   assert not [n for n in os.listdir(workdir) if '.tmp' in n]
+
+
+def test_evaluations_do_not_depend_on_where_a_run_was_stopped(tmp_path):
+  def config(total_steps):
+    c = _config(total_steps)
+    c.eval_every, c.checkpoint_every = 200, 100
+    return c
+
+  def rows(workdir, name):
+    with open(workdir / name) as f:
+      return {int(r['step']): {k: v for k, v in r.items()
+                               if k not in ('steps_per_second', 'wall_time')}
+              for r in csv.DictReader(f)}
+
+  loop.run_experiment(config(600), tmp_path / 'whole')
+  loop.run_experiment(config(300), tmp_path / 'parts')   # its last evaluation is at 300
+  loop.run_experiment(config(600), tmp_path / 'parts', resume=True)
+  whole, parts = rows(tmp_path / 'whole', run_folder.EVAL_CSV), rows(tmp_path / 'parts',
+                                                                      run_folder.EVAL_CSV)
+  assert sorted(whole) == [200, 400, 600] and sorted(parts) == [200, 300, 400, 600]
+  for step in whole:
+    assert parts[step] == whole[step], step
+  assert rows(tmp_path / 'parts', run_folder.EPISODES_CSV) == rows(tmp_path / 'whole',
+                                                                    run_folder.EPISODES_CSV)
