@@ -30,6 +30,14 @@ class Transition(typing.NamedTuple):
   low_level: tuple = ()
 
 
+def transition(env, timestep, action, next_timestep):
+  """What one agent step hands the learner, and the env steps it took: a
+  plain environment's step is one env step."""
+  del env
+  return Transition(timestep.observation, action, next_timestep.reward, next_timestep.discount,
+                    next_timestep.observation, next_timestep.last()), 1
+
+
 def action_bounds(action_spec):
   """(low, high) float32 arrays of the action's shape: a spec may give its
   bounds as scalars."""

@@ -95,6 +95,11 @@ class DDPG:
 
   # Acting -----------------------------------------------------------------
 
+  @property
+  def warmup_env_steps(self):
+    """Env steps of random actions or without updates at the start."""
+    return max(self.config.random_steps, self.config.learning_starts)
+
   @torch.inference_mode()
   def select_action(self, observation, explore):
     if explore and (self.steps < self.config.random_steps

@@ -52,6 +52,11 @@ class DQN:
   def q_values(self, observation):
     return self.q(torch.from_numpy(self.flatten(observation))).numpy()
 
+  @property
+  def warmup_env_steps(self):
+    """Env steps without updates at the start."""
+    return self.config.learning_starts
+
   def select_action(self, observation, explore):
     if explore and self.rng.uniform() < self.epsilon():
       return np.int64(self.rng.randint(self.num_actions))

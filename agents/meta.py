@@ -107,6 +107,11 @@ too; with `config.residual.enabled`, the residual learner.
       if self.residual is not None:
         option.corrected_by(self.residual, index, explore and self.residual.explore)
 
+  @property
+  def warmup_env_steps(self):
+    """Env steps before the first update: the DQN counts meta steps."""
+    return self.config.learning_starts * self.config.steps_per_option
+
   def select_action(self, observation, explore):
     if self.uniform:
       rng = self.rng if explore else self.evaluation_rng

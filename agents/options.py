@@ -126,6 +126,15 @@ class Option:
     return action
 
 
+def transition(env, timestep, action, next_timestep):
+  """What one meta step hands the learner (`core.transition`'s form): the
+  meta transition with the option's low-level transitions, and the env
+  steps it ran."""
+  low_level = env.last_transitions
+  return Transition(timestep.observation, action, next_timestep.reward, next_timestep.discount,
+                    next_timestep.observation, next_timestep.last(), low_level), len(low_level)
+
+
 class OptionEnvironment(dm_env.Environment):
   """Runs one option per meta step; see the module docstring."""
 

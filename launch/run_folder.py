@@ -9,7 +9,8 @@ A run folder holds one training run (launch/loop.py):
     eval.csv         one row per evaluation during training
     result.json      the final evaluation, once the run is complete
     tensorboard/     the same curves as TensorBoard events (if installed)
-    .lock            held by the process training in the folder
+    .lock            while a process trains in the folder: its lock (removed
+                     when the run ends; a killed run leaves it, harmless)
 
 Every file is replaced whole (written to a temporary file in the folder,
 fsync'ed, renamed over the old one), so a killed process leaves each file
@@ -100,23 +101,35 @@ def lock_holder(workdir):
 
 
 class Lock:
-  """An exclusive lock on a run folder for the life of one process (an
-  advisory `flock`, released by the kernel whatever way the process ends)."""
+  """An exclusive lock on a run folder for the life of one process: an
+  advisory `flock` on `.lock` (released by the kernel whatever way the
+  process ends), the file holding 'process N on HOST'. A run that ends
+  removes the file; one killed outright leaves it, stale and harmless (the
+  next run takes it)."""
 
   def __init__(self, workdir):
     self.path = os.path.join(workdir, LOCK)
     self._file = None
 
   def __enter__(self):
-    self._file = open(self.path, 'a+')
-    try:
-      fcntl.flock(self._file, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-      self._file.seek(0)
-      holder = self._file.read().strip() or 'another process'
-      self._file.close()
-      raise RunFolderError(f'{os.path.dirname(self.path)} is in use by {holder}: '
-                           'wait for it to end or choose another --workdir') from None
+    while True:
+      file = open(self.path, 'a+')
+      try:
+        fcntl.flock(file, fcntl.LOCK_EX | fcntl.LOCK_NB)
+      except BlockingIOError:
+        file.seek(0)
+        holder = file.read().strip() or 'another process'
+        file.close()
+        raise RunFolderError(f'{os.path.dirname(self.path)} is in use by {holder}: '
+                             'wait for it to end or choose another --workdir') from None
+      try:  # the file may have been removed by its last holder after we opened it
+        same = os.stat(self.path).st_ino == os.fstat(file.fileno()).st_ino
+      except FileNotFoundError:
+        same = False
+      if same:
+        break
+      file.close()
+    self._file = file
     self._file.seek(0)
     self._file.truncate()
     self._file.write(f'process {os.getpid()} on {socket.gethostname()}\n')
@@ -124,8 +137,7 @@ class Lock:
     return self
 
   def __exit__(self, *exc_info):
-    self._file.seek(0)
-    self._file.truncate()
+    os.remove(self.path)   # while still held: a waiting opener retries on a new file
     fcntl.flock(self._file, fcntl.LOCK_UN)
     self._file.close()
 

@@ -20,7 +20,6 @@ import sys
 
 from absl import app
 from absl import flags
-from absl import logging
 from ml_collections import config_flags
 
 import hier_composer
@@ -65,9 +64,33 @@ def main(argv):
           f"{summary['return_mean']:.1f} +- {summary['return_std']:.1f}); pass a larger "
           '--config.total_steps to train on')
     return
-  logging.info('done: %s', {k: v for k, v in summary.items() if k != 'returns'})
-  print(f"{workdir}: return {summary['return_mean']:.1f} +- {summary['return_std']:.1f} "
-        f"over {summary['episodes']} episodes after {summary['steps']} env steps")
+  print('\n'.join(done_lines(summary, workdir)))
+
+
+# The figures of the closing summary, where the run has them (the whole
+# summary is in result.json).
+SUMMARY = (('distance', 'distance (m)'), ('blocks_cleared', 'blocks cleared'),
+           ('upside_down', 'ended upside down'), ('fell', 'fell'), ('flips', 'flips'))
+
+
+def done_lines(summary, workdir):
+  """A short aligned summary of a finished run."""
+  rows = [('return', f"{summary['return_mean']:.1f} +- {summary['return_std']:.1f} over "
+                     f"{summary['episodes']} episodes")]
+  rows += [(label, f"{summary[f'{key}_mean']:.2f}") for key, label in SUMMARY
+           if f'{key}_mean' in summary]
+  usage = {k[len('usage/'):-len('_mean')]: v for k, v in summary.items()
+           if k.startswith('usage/') and k.endswith('_mean')}
+  if usage:
+    rows.append(('option usage', ', '.join(f'{name} {share:.0%}' for name, share in usage.items())))
+  steps = f"{summary['steps']} env steps"
+  if 'meta_steps' in summary:
+    steps += f" ({summary['meta_steps']} meta steps)"
+  minutes = summary['wall_time'] / 60
+  rows += [('trained', f"{steps}, {summary['train_episodes']} episodes, {minutes:.1f} min"),
+           ('run folder', f'{workdir} (everything in result.json)')]
+  width = max(len(label) for label, _ in rows)
+  return ['done:'] + [f'  {label:<{width}}  {value}' for label, value in rows]
 
 
 def run():

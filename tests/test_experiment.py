@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+import types
 
 import pytest
 import torch
@@ -16,6 +17,7 @@ from hier_composer.launch import cli
 from hier_composer.launch import factory
 from hier_composer.launch.configs.experiment import ConfigError
 from hier_composer.launch import loop
+from hier_composer.launch import observers
 from hier_composer.launch import run_folder
 from hier_composer.launch.configs import experiment as experiment_config
 from tests.conftest import tiny_config
@@ -88,9 +90,14 @@ def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, reference, 
 def test_outputs_and_refusal_to_overwrite(tmp_path):
   workdir = tmp_path / 'run'
   process = _train(workdir, '--config.total_steps=300')
-  _, err = process.communicate(timeout=300)
+  out, err = process.communicate(timeout=300)
   assert process.returncode == 0, err
-  assert sorted(os.listdir(workdir)) == ['.lock', 'checkpoint.pt', 'command.txt', 'config.json', 'episodes.csv',
+  done = out[out.index('done:'):].splitlines()
+  assert len(done) <= 10 and max(len(line) for line in done[:-1]) < 100, out
+  assert done[1].split()[:2] == ['return', json.loads((workdir / 'result.json').read_text())[
+      'return_mean'].__format__('.1f')], done
+  assert done[-1].strip().startswith(f'run folder  {workdir}'), done
+  assert sorted(os.listdir(workdir)) == ['checkpoint.pt', 'command.txt', 'config.json', 'episodes.csv',
                                          'eval.csv', 'result.json']
   with open(workdir / 'episodes.csv') as f:
     rows = list(csv.DictReader(f))
@@ -221,11 +228,16 @@ def test_sigterm_and_sigint_both_ask_the_loop_to_stop():
   # The kill test above sends SIGINT through a real run; SIGTERM takes the
   # same handler.
   for sig in (signal.SIGTERM, signal.SIGINT):
-    stop = {'signal': None}
-    with loop._stop_on_signals(stop):  # pylint: disable=protected-access
+    run = types.SimpleNamespace(stop_signal=None)
+    observer = observers.StopOnSignals()
+    observer.on_start(run)
+    try:
       os.kill(os.getpid(), sig)
       time.sleep(0.01)
-    assert stop['signal'] == sig
+    finally:
+      observer.close()
+    assert run.stop_signal == sig
+    assert signal.getsignal(sig) is not observer   # the previous handler is back
 
 
 def test_only_bad_input_is_one_line_other_errors_keep_their_traceback():

@@ -182,7 +182,7 @@ def test_evaluations_do_not_depend_on_where_a_run_was_stopped(tmp_path):
   def rows(workdir, name):
     with open(workdir / name) as f:
       return {int(r['step']): {k: v for k, v in r.items()
-                               if k not in ('steps_per_second', 'wall_time')}
+                               if k not in ('episode_steps_per_second', 'wall_time')}
               for r in csv.DictReader(f)}
 
   loop.run_experiment(config(600), tmp_path / 'whole')

@@ -84,7 +84,7 @@ def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path
       {'layout': 'train'}, {'layout': 'shifted'}, {'layout': 'train', 'train_layout_seed': 1},
       {'layout': 'train', 'train_layout_seed': 2})]
   assert sorted(os.listdir(tmp_path / name)) == [
-      '.lock', 'eval_shifted.json', 'eval_train.json', 'eval_train@1.json',
+      'eval_shifted.json', 'eval_train.json', 'eval_train@1.json',
       'eval_train@2.json', 'run.json']
   assert run_folder.lock_holder(tmp_path / name) is None  # released when they end
   with open(tmp_path / name / 'run.json') as f:  # what aggregate needs to call it finished
