@@ -96,7 +96,7 @@ def test_outputs_and_refusal_to_overwrite(tmp_path):
   assert len(done) <= 10 and max(len(line) for line in done[:-1]) < 100, out
   assert done[1].split()[:2] == ['return', json.loads((workdir / 'result.json').read_text())[
       'return_mean'].__format__('.1f')], done
-  assert done[-1].strip().startswith(f'run folder  {workdir}'), done
+  assert done[-1].split()[:3] == ['run', 'folder', str(workdir)], done
   assert sorted(os.listdir(workdir)) == ['checkpoint.pt', 'command.txt', 'config.json', 'episodes.csv',
                                          'eval.csv', 'result.json']
   with open(workdir / 'episodes.csv') as f:
