@@ -8,10 +8,16 @@ and zero at terminations, then one gradient step on
 policy loss + vf_coef * value loss - ent_coef * entropy.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 import torch
 from torch import nn
 
+from hier_composer.agents.core import Transition
 from hier_composer.agents.networks import make_adam
 from hier_composer.agents.networks import mlp
 from hier_composer.agents.networks import seeded
@@ -61,17 +67,17 @@ class A2C:
     noise = torch.randn(dist.mean.shape, generator=self.generator)
     return (dist.mean + dist.stddev * noise).numpy()
 
-  def select_action(self, observation, explore):
+  def select_action(self, observation: Mapping[str, np.ndarray], explore: bool) -> np.ndarray:
     """The raw sample; the environment clips it to the action bounds."""
     return self._sample(observation, explore).astype(np.float32)
 
-  def observe(self, transition):
+  def observe(self, transition: Transition) -> None:
     self.rollout.append((self.flatten(transition.observation), transition.action,
                          transition.reward, transition.discount,
                          self.flatten(transition.next_observation), transition.last))
     self.steps += 1
 
-  def update(self):
+  def update(self) -> dict[str, float]:
     c = self.config
     if len(self.rollout) < c.n_steps:
       return {}
@@ -103,7 +109,7 @@ class A2C:
     return {'loss': loss, 'policy_loss': policy_loss.item(),
             'value_loss': value_loss.item(), 'entropy': entropy.item()}
 
-  def state_dict(self, include_replay=True):
+  def state_dict(self, include_replay: bool = True) -> dict[str, Any]:
     del include_replay  # on-policy: nothing beyond the current rollout
     return {'net': self.net.state_dict(), 'opt': self.opt.state_dict(),
             'steps': self.steps, 'updates': self.updates,
@@ -111,7 +117,7 @@ class A2C:
             'rollout': [[torch.as_tensor(np.asarray(x)) for x in step]
                         for step in self.rollout]}
 
-  def load_state_dict(self, state):
+  def load_state_dict(self, state: Mapping[str, Any]) -> None:
     self.net.load_state_dict(state['net'])
     self.opt.load_state_dict(state['opt'])
     self.steps, self.updates = state['steps'], state['updates']

@@ -17,11 +17,15 @@ a temporary file in the same folder, fsync'ed and renamed over the target,
 so a killed process leaves the previous checkpoint intact.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
 import io
 import json
 import os
 import pickle
 import re
+from typing import Any
 import zipfile
 
 import numpy as np
@@ -34,7 +38,7 @@ class CheckpointError(ValueError):
   """A checkpoint that is missing, unreadable or does not match."""
 
 
-def write_atomically(path, data):
+def write_atomically(path: str | os.PathLike, data: bytes) -> None:
   """Replaces `path` with the bytes `data`: a temporary file in the same
   folder, fsync'ed, renamed over it. The project's one atomic write."""
   path = os.fspath(path)
@@ -51,13 +55,14 @@ def write_atomically(path, data):
       os.remove(tmp)
 
 
-def save(path, payload):
+def save(path: str | os.PathLike, payload: Mapping[str, Any]) -> None:
   buffer = io.BytesIO()
   torch.save(dict(payload, format=FORMAT), buffer)
   write_atomically(path, buffer.getvalue())
 
 
-def load(path, agent=None, env=None):
+def load(path: str | os.PathLike, agent: str | None = None,
+         env: Mapping[str, Any] | None = None) -> dict[str, Any]:
   """Reads a checkpoint; `agent` and `env` (descriptions) are checked if given."""
   path = os.fspath(path)
   if not os.path.isfile(path):
@@ -86,7 +91,8 @@ def load(path, agent=None, env=None):
   return payload
 
 
-def check_env(path, saved, expected):
+def check_env(path: str | os.PathLike, saved: Mapping[str, Any],
+              expected: Mapping[str, Any]) -> None:
   """Names the first difference between two environment descriptions."""
   for part in ('observation', 'action'):
     if saved[part] != expected[part]:

@@ -15,8 +15,13 @@ as (option index, Transition) pairs (`OptionEnvironment.last_transitions`),
 for agents that also train the options; empty otherwise.
 """
 
-import typing
+from __future__ import annotations
 
+from collections.abc import Mapping
+import typing
+from typing import Any
+
+import dm_env
 import numpy as np
 
 
@@ -30,7 +35,22 @@ class Transition(typing.NamedTuple):
   low_level: tuple = ()
 
 
-def transition(env, timestep, action, next_timestep):
+class Agent(typing.Protocol):
+  """What the training loop, the evaluation and the checkpoints call."""
+
+  def select_action(self, observation: Mapping[str, np.ndarray], explore: bool) -> Any: ...
+
+  def observe(self, transition: Transition) -> None: ...
+
+  def update(self) -> dict[str, float]: ...
+
+  def state_dict(self, include_replay: bool = True) -> dict[str, Any]: ...
+
+  def load_state_dict(self, state: Mapping[str, Any]) -> None: ...
+
+
+def transition(env: dm_env.Environment, timestep: dm_env.TimeStep, action: np.ndarray,
+               next_timestep: dm_env.TimeStep) -> tuple[Transition, int]:
   """What one agent step hands the learner, and the env steps it took: a
   plain environment's step is one env step."""
   del env

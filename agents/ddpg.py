@@ -13,7 +13,11 @@ no gradient work on the critic's weights during the actor step; with
 (agents/compiled_update.py).
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
 import copy
+from typing import Any
 
 import numpy as np
 import torch
@@ -22,13 +26,14 @@ from torch.nn import functional as F
 from hier_composer.agents import checkpoint
 from hier_composer.agents import compiled_update
 from hier_composer.agents import noise
+from hier_composer.agents.core import Transition
 from hier_composer.agents.core import action_bounds
 from hier_composer.agents.networks import Actor
 from hier_composer.agents.networks import Critic
 from hier_composer.agents.networks import make_adam
 from hier_composer.agents.networks import seeded
-from hier_composer.agents.replay import ReplayBuffer
 from hier_composer.agents.observations import ObservationFlattener
+from hier_composer.agents.replay import ReplayBuffer
 
 EXPLORATION = ('param', 'gaussian', 'ou')
 
@@ -101,7 +106,7 @@ class DDPG:
     return max(self.config.random_steps, self.config.learning_starts)
 
   @torch.inference_mode()
-  def select_action(self, observation, explore):
+  def select_action(self, observation: Mapping[str, np.ndarray], explore: bool) -> np.ndarray:
     if explore and (self.steps < self.config.random_steps
                     or self.episode_steps < self.config.random_steps_after_reset):
       return self.rng.uniform(self.action_low, self.action_high).astype(np.float32)
@@ -113,7 +118,7 @@ class DDPG:
           self.action_high - self.action_low) / 2
     return np.clip(action, self.action_low, self.action_high)
 
-  def observe(self, transition):
+  def observe(self, transition: Transition) -> None:
     self.replay.add(self.flatten(transition.observation), transition.action,
                     transition.reward, transition.discount,
                     self.flatten(transition.next_observation))
@@ -127,7 +132,7 @@ class DDPG:
 
   # Learning ---------------------------------------------------------------
 
-  def update(self, train_actor=True):
+  def update(self, train_actor: bool = True) -> dict[str, float]:
     """`train_actor=False`: a critic-only step (e.g. while a warm-started
     critic catches up with a new reward before the policy follows it)."""
     config = self.config
@@ -206,7 +211,7 @@ class DDPG:
 
   # Saving -----------------------------------------------------------------
 
-  def state_dict(self, include_replay=True):
+  def state_dict(self, include_replay: bool = True) -> dict[str, Any]:
     state = {
         'actor': self.actor.state_dict(), 'critic': self.critic.state_dict(),
         'actor_target': self.actor_target.state_dict(),
@@ -226,7 +231,7 @@ class DDPG:
       state['replay'] = self.replay.state_dict()
     return state
 
-  def load_state_dict(self, state):
+  def load_state_dict(self, state: Mapping[str, Any]) -> None:
     for name in self.network_names() + ('actor_opt', 'critic_opt'):
       getattr(self, name).load_state_dict(state[name])
     self.steps, self.updates = state['steps'], state['updates']

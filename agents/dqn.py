@@ -5,7 +5,11 @@ Huber loss, a linearly decaying epsilon-greedy policy and a target network
 meta-controller is this agent on the option layer's environment.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
 import copy
+from typing import Any
 
 from dm_env import specs
 import numpy as np
@@ -13,11 +17,12 @@ import torch
 from torch.nn import functional as F
 
 from hier_composer.agents import checkpoint
+from hier_composer.agents.core import Transition
 from hier_composer.agents.networks import make_adam
 from hier_composer.agents.networks import mlp
 from hier_composer.agents.networks import seeded
-from hier_composer.agents.replay import ReplayBuffer
 from hier_composer.agents.observations import ObservationFlattener
+from hier_composer.agents.replay import ReplayBuffer
 
 
 class DQN:
@@ -57,18 +62,18 @@ class DQN:
     """Env steps without updates at the start."""
     return self.config.learning_starts
 
-  def select_action(self, observation, explore):
+  def select_action(self, observation: Mapping[str, np.ndarray], explore: bool) -> np.int64:
     if explore and self.rng.uniform() < self.epsilon():
       return np.int64(self.rng.randint(self.num_actions))
     return np.int64(np.argmax(self.q_values(observation)))
 
-  def observe(self, transition):
+  def observe(self, transition: Transition) -> None:
     self.replay.add(self.flatten(transition.observation), transition.action,
                     transition.reward, transition.discount,
                     self.flatten(transition.next_observation))
     self.steps += 1
 
-  def update(self):
+  def update(self) -> dict[str, float]:
     c = self.config
     if (self.steps < c.learning_starts or self.replay.size < c.batch_size
         or self.steps % c.train_every):
@@ -95,12 +100,12 @@ class DQN:
         torch._foreach_lerp_(self._target, self._online, c.tau)
       elif self.updates % c.target_update_every == 0:
         self.q_target.load_state_dict(self.q.state_dict())
-    loss = loss.item()
-    if not np.isfinite(loss):
-      raise FloatingPointError(f'non-finite DQN loss at update {self.updates}: {loss}')
-    return {'loss': loss, 'epsilon': self.epsilon()}
+    value = loss.item()
+    if not np.isfinite(value):
+      raise FloatingPointError(f'non-finite DQN loss at update {self.updates}: {value}')
+    return {'loss': value, 'epsilon': self.epsilon()}
 
-  def state_dict(self, include_replay=True):
+  def state_dict(self, include_replay: bool = True) -> dict[str, Any]:
     state = {'q': self.q.state_dict(), 'q_target': self.q_target.state_dict(),
              'opt': self.opt.state_dict(), 'steps': self.steps,
              'updates': self.updates, 'rng': checkpoint.numpy_rng_state(self.rng)}
@@ -108,7 +113,7 @@ class DQN:
       state['replay'] = self.replay.state_dict()
     return state
 
-  def load_state_dict(self, state):
+  def load_state_dict(self, state: Mapping[str, Any]) -> None:
     self.q.load_state_dict(state['q'])
     self.q_target.load_state_dict(state['q_target'])
     self.opt.load_state_dict(state['opt'])

@@ -17,11 +17,16 @@ checkpoint carries the learners (networks, optimizers, replay, counters,
 RNG); with frozen options and no residual it is exactly the DQN's.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
 import json
+from typing import Any
 
 import ml_collections
 import numpy as np
 
+from hier_composer.agents.core import Transition
 from hier_composer.agents.ddpg import DDPG
 from hier_composer.agents.dqn import DQN
 from hier_composer.agents.observations import ObservationFlattener
@@ -112,7 +117,7 @@ too; with `config.residual.enabled`, the residual learner.
     """Env steps before the first update: the DQN counts meta steps."""
     return self.config.learning_starts * self.config.steps_per_option
 
-  def select_action(self, observation, explore):
+  def select_action(self, observation: Mapping[str, np.ndarray], explore: bool) -> np.int64:
     if self.uniform:
       rng = self.rng if explore else self.evaluation_rng
       return np.int64(rng.randint(self.num_actions))
@@ -122,7 +127,7 @@ too; with `config.residual.enabled`, the residual learner.
     """Seeds the draws of the evaluation policy (`rollouts.evaluate`)."""
     self.evaluation_rng.seed(seed)
 
-  def observe(self, transition):
+  def observe(self, transition: Transition) -> None:
     super().observe(transition)
     for index, low_level in transition.low_level:
       learner = self.learners.get(self.options[index].name)
@@ -133,7 +138,7 @@ too; with `config.residual.enabled`, the residual learner.
                               self.residual.transition(index, low_level),
                               self.residual.critic_warmup))
 
-  def update(self):
+  def update(self) -> dict[str, float]:
     metrics = {} if self.uniform else super().update()
     for learner, low_level, critic_warmup in self._pending:
       learner.observe(low_level)
@@ -141,7 +146,7 @@ too; with `config.residual.enabled`, the residual learner.
     self._pending = []
     return metrics
 
-  def state_dict(self, include_replay=True):
+  def state_dict(self, include_replay: bool = True) -> dict[str, Any]:
     state = super().state_dict(include_replay)
     if self.learners:
       state['options'] = {name: learner.state_dict(include_replay)
@@ -150,7 +155,7 @@ too; with `config.residual.enabled`, the residual learner.
       state['residual'] = self.residual.learner.state_dict(include_replay)
     return state
 
-  def load_state_dict(self, state):
+  def load_state_dict(self, state: Mapping[str, Any]) -> None:
     saved = state.get('options', {})
     if sorted(saved) != sorted(self.learners):
       raise ValueError(f'checkpoint holds fine-tuned options {sorted(saved)}: this '

@@ -34,7 +34,11 @@ switched: a primitive started in another's gait is off its training
 distribution.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
 import json
+import os
 
 import dm_env
 from dm_env import specs
@@ -68,7 +72,9 @@ class Option:
   """A low-level policy from a DDPG checkpoint and the observation entries
   it reads."""
 
-  def __init__(self, name, path, observation_spec, action_spec):
+  def __init__(self, name: str, path: str | os.PathLike,
+               observation_spec: Mapping[str, specs.Array],
+               action_spec: specs.BoundedArray) -> None:
     payload = checkpoint.load(path)
     if payload['agent'] not in OPTION_AGENTS:
       raise checkpoint.CheckpointError(
@@ -113,7 +119,7 @@ class Option:
     """The option's own deterministic action, before any correction."""
     return self.actor(torch.from_numpy(self.flatten(observation))).numpy()
 
-  def act(self, observation, explore=False):
+  def act(self, observation: Mapping[str, np.ndarray], explore: bool = False) -> np.ndarray:
     """The option's action; `explore` only matters once it follows a
     learner or is corrected by one."""
     if explore and self._explore is not None:
@@ -126,7 +132,8 @@ class Option:
     return action
 
 
-def transition(env, timestep, action, next_timestep):
+def transition(env: OptionEnvironment, timestep: dm_env.TimeStep, action: int,
+               next_timestep: dm_env.TimeStep) -> tuple[Transition, int]:
   """What one meta step hands the learner (`core.transition`'s form): the
   meta transition with the option's low-level transitions, and the env
   steps it ran."""
@@ -138,8 +145,9 @@ def transition(env, timestep, action, next_timestep):
 class OptionEnvironment(dm_env.Environment):
   """Runs one option per meta step; see the module docstring."""
 
-  def __init__(self, environment, options, steps_per_option=10, option_discount=1.0,
-               interrupt_every=0, explore=False):
+  def __init__(self, environment: dm_env.Environment, options: Sequence[Option],
+               steps_per_option: int = 10, option_discount: float = 1.0,
+               interrupt_every: int = 0, explore: bool = False) -> None:
     """`environment`: a `hier_composer` environment (its task counts flips
     and gives episode metrics). `explore`: options that follow a learner
     explore as it does, and a residual learner's correction explores (the
@@ -157,13 +165,14 @@ class OptionEnvironment(dm_env.Environment):
     self._option_discount = float(option_discount)
     self._interrupt_every = int(interrupt_every)
     self._explore = bool(explore)
-    self._step_observers = []
+    self._step_observers: list[Callable[[dm_env.Environment], None]] = []
     self._timestep = None
     self._active = None     # index of the running option (interruptible mode)
     self._elapsed = 0       # its low-level steps so far
     self.last_transitions = ()
     self.low_level_steps = 0
-    self._usage = self._previous = None
+    self._usage = np.zeros(len(self._options), dtype=np.int64)
+    self._previous: int | None = None
     self._meta_steps = self._switches = self._flips_at_switch = 0
 
   @property
@@ -208,7 +217,7 @@ class OptionEnvironment(dm_env.Environment):
     elapsed = np.array([self._elapsed / self._steps_per_option], np.float32)
     return dict(observation, **dict(zip(OPTION_LAYER_KEYS, (active, elapsed))))
 
-  def reset(self):
+  def reset(self) -> dm_env.TimeStep:
     self._timestep = self._env.reset()
     self._active, self._elapsed = None, 0
     self.last_transitions = ()
@@ -217,7 +226,7 @@ class OptionEnvironment(dm_env.Environment):
     self._meta_steps = self._switches = self._flips_at_switch = 0
     return dm_env.restart(self._observation())
 
-  def episode_metrics(self):
+  def episode_metrics(self) -> dict[str, float]:
     """The wrapped task's episode metrics, and this episode's option usage,
     switches and flips at switches."""
     metrics = self._env.episode_metrics()
@@ -228,7 +237,7 @@ class OptionEnvironment(dm_env.Environment):
     metrics['flips_at_switch'] = self._flips_at_switch
     return metrics
 
-  def step(self, action):
+  def step(self, action: int | np.integer) -> dm_env.TimeStep:
     if self._timestep is None or self._timestep.last():
       return self.reset()
     action = self._option_index(action)
@@ -268,7 +277,7 @@ class OptionEnvironment(dm_env.Environment):
     step_type = dm_env.StepType.LAST if self._timestep.last() else dm_env.StepType.MID
     return dm_env.TimeStep(step_type, total, discount, self._observation())
 
-  def _option_index(self, action):
+  def _option_index(self, action: object) -> int:
     """`action` as an option index, checked against the DiscreteArray spec."""
     count = len(self._options)
     value = np.asarray(action)
@@ -278,7 +287,7 @@ class OptionEnvironment(dm_env.Environment):
     raise ValueError(f'option {action!r}: expected an integer in [0, {count}), '
                      f'one of the {count} options')
 
-  def observation_spec(self):
+  def observation_spec(self) -> dict[str, specs.Array]:
     spec = dict(self._env.observation_spec())
     if self._interrupt_every:
       active, elapsed = OPTION_LAYER_KEYS
@@ -286,7 +295,7 @@ class OptionEnvironment(dm_env.Environment):
       spec[elapsed] = specs.Array((1,), np.float32, elapsed)
     return spec
 
-  def action_spec(self):
+  def action_spec(self) -> specs.DiscreteArray:
     return specs.DiscreteArray(len(self._options), name='option')
 
   def reward_spec(self):

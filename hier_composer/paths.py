@@ -40,7 +40,7 @@ def _packaged(path: str) -> str | None:
   if relative not in PACKAGED_CHECKPOINTS:
     return None
   resource = importlib.resources.files('hier_composer').joinpath(relative)
-  return os.fspath(resource) if resource.is_file() else None
+  return str(resource) if resource.is_file() else None
 
 
 def resolve_path(path: str) -> str:

@@ -7,7 +7,11 @@ control step of 0.05 s, 1000 control steps (50 s) per episode. The suite's
 timing is `control_timestep=0.01, time_limit=10.0`.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
 import copy
+from typing import Any
 
 from dm_control.composer.variation import distributions
 import numpy as np
@@ -28,7 +32,7 @@ from hier_composer import start_states
 from hier_composer import validation as v
 from hier_composer.walkers.cheetah import Cheetah
 
-_COMMON = dict(
+_COMMON: dict[str, Any] = dict(
     time_limit=50.0,            # seconds: 1000 control steps at 0.05 s
     control_timestep=0.05,
     physics_timestep=0.01,
@@ -56,7 +60,7 @@ MIN_GEOM_WINDOW = 16
 MAX_BLOCK_HEIGHT = 1.0
 MAX_BLOCK_LENGTH = 4.0
 
-TASK_DEFAULTS = {
+TASK_DEFAULTS: dict[str, dict[str, Any]] = {
     'run': dict(_COMMON),
     # Two weightings of the shaped reward. jump_high pays mostly for height
     # and upward speed with a little forward speed; jump_far pays for forward
@@ -107,7 +111,7 @@ TASK_DEFAULTS = {
 
 # The terrain benchmark (issue: new terrains; tasks/terrain.py): one
 # observable of the features ahead, a dense or sparse reward.
-_TERRAIN_COMMON = dict(
+_TERRAIN_COMMON: dict[str, Any] = dict(
     _COMMON,
     layout='train',
     train_layout_seed=0,
@@ -260,7 +264,8 @@ TASK_RULES = {
 }
 
 
-def check_settings(task_name, settings, prefix=None):
+def check_settings(task_name: str, settings: Mapping[str, Any],
+                   prefix: str | None = None) -> None:
   """Raises `validation.ConfigError` naming the first bad setting of
   `task_name` (any subset of its keywords; `random_state` too)."""
   if task_name not in TASK_DEFAULTS:
@@ -388,7 +393,7 @@ COURSE_ARENAS = {
 TERRAIN_TASKS = ('hurdles', 'gaps', 'stairs', 'mixed')
 
 
-def load(task_name, **kwargs):
+def load(task_name: str, **kwargs: Any) -> Environment:
   """Builds `task_name`'s `composer.Environment` (a `dm_env.Environment`).
 
   Args:

@@ -3,13 +3,20 @@ checkpoint with its environment: shared by training (launch/loop.py),
 launch/evaluate.py, the export of primitives, the sweeps and the harvest of
 start states (launch/harvest_states.py)."""
 
+from __future__ import annotations
+
 import collections
+from collections.abc import Callable, Mapping
 import json
 import os
+from typing import Any
 
+import dm_env
+import ml_collections
 import numpy as np
 
 from hier_composer.agents import checkpoint
+from hier_composer.agents.core import Agent
 from hier_composer.agents.observations import describe_environment
 from hier_composer.agents.options import OptionEnvironment
 import hier_composer
@@ -21,7 +28,7 @@ from hier_composer.launch.configs import experiment as experiment_config
 from hier_composer.launch.configs import tasks
 
 
-def episode_metrics(env):
+def episode_metrics(env: dm_env.Environment) -> dict[str, float]:
   """The episode's metrics: the task's (and the option layer's usage
   figures under it) for this project's environments, none for others."""
   if isinstance(env, (Environment, OptionEnvironment)):
@@ -29,14 +36,16 @@ def episode_metrics(env):
   return {}
 
 
-def evaluation_seed(seed, step):
+def evaluation_seed(seed: int, step: int) -> int:
   """The seed of the evaluation at env step `step` of a run whose
   evaluation environment has seed `seed`: where a run was stopped and
   resumed does not change what its evaluations draw."""
   return int(np.random.SeedSequence([int(seed), int(step)]).generate_state(1)[0])
 
 
-def evaluate(env, agent, episodes, on_step=None, seed=None):
+def evaluate(env: dm_env.Environment, agent: Agent, episodes: int,
+             on_step: Callable[[dm_env.Environment, int, int], None] | None = None,
+             seed: int | None = None) -> dict[str, list]:
   """Runs `episodes` episodes with explore=False; returns per-episode data.
 
   `seed`, if given, reseeds the environment's random state (layouts, start
@@ -68,7 +77,7 @@ def evaluate(env, agent, episodes, on_step=None, seed=None):
   return {'returns': returns, 'lengths': lengths, 'metrics': metrics}
 
 
-def summarize(result):
+def summarize(result: Mapping[str, Any]) -> dict[str, float]:
   """Mean/std of the return and mean of each numeric metric."""
   returns = np.asarray(result['returns'], dtype=float)
   summary = {'episodes': len(returns), 'return_mean': float(returns.mean()),
@@ -80,7 +89,9 @@ def summarize(result):
   return summary
 
 
-def load_config(path, task_name=None, task_overrides=None):
+def load_config(path: str | os.PathLike, task_name: str | None = None,
+                task_overrides: Mapping[str, Any] | None = None
+                ) -> tuple[dict[str, Any], ml_collections.ConfigDict]:
   """The config saved in checkpoint `path`, on `task_name` (default: its
   own) with `task_overrides` applied and checked: (payload, config)."""
   payload = checkpoint.load(path)
@@ -101,7 +112,10 @@ def load_config(path, task_name=None, task_overrides=None):
   return payload, config
 
 
-def load_agent(path, task_name=None, task_overrides=None, seed=0, from_start_states=False):
+def load_agent(path: str | os.PathLike, task_name: str | None = None,
+               task_overrides: Mapping[str, Any] | None = None, seed: int = 0,
+               from_start_states: bool = False
+               ) -> tuple[Agent, dm_env.Environment, ml_collections.ConfigDict]:
   """Rebuilds the agent saved at `path` and its (possibly changed)
   environment; `from_start_states`: its episodes begin as the task's
   start-state settings say, not standing (factory.make_environment)."""
@@ -183,15 +197,18 @@ class FrameRecorder(StepRecorder):
     return max(1, int(round(1 / (self.low_level.control_timestep() * self._every))))
 
 
-def evaluate_checkpoint(path, episodes, seed, task_name=None, task_overrides=None,
-                        gif=None, gif_every=GIF_EVERY, gif_seconds=None, gif_width=GIF_WIDTH,
-                        from_start_states=False):
+def evaluate_checkpoint(path: str | os.PathLike, episodes: int, seed: int,
+                        task_name: str | None = None,
+                        task_overrides: Mapping[str, Any] | None = None,
+                        gif: str | None = None, gif_every: int = GIF_EVERY,
+                        gif_seconds: float | None = None, gif_width: int = GIF_WIDTH,
+                        from_start_states: bool = False) -> dict[str, Any]:
   """Evaluates checkpoint `path` for `episodes` episodes; with `gif`, writes
   the first episode as an animation. Returns the summary with the returns."""
   agent, env, config = load_agent(path, task_name, task_overrides, seed, from_start_states)
   recorder = FrameRecorder(env, gif_every, gif_seconds, gif_width) if gif else None
-  result = evaluate(env, agent, episodes, on_step=recorder.on_step if gif else None)
-  if gif:
+  result = evaluate(env, agent, episodes, on_step=recorder.on_step if recorder else None)
+  if recorder is not None:
     render.save_animation(recorder.frames, gif, fps=recorder.fps())
   summary = dict(summarize(result), checkpoint=os.fspath(path),
                  task=config.task.name, layout=config.task.get('layout'), seed=seed)

@@ -50,6 +50,7 @@ from absl import logging
 
 from hier_composer import check_settings
 from hier_composer import LAYOUTS
+from hier_composer import paths
 from hier_composer.launch import cli
 from hier_composer.launch import factory
 from hier_composer.launch import loop
@@ -64,7 +65,8 @@ RUN_SPEC = 'run.json'
 DEFAULTS = dict(grid={}, overrides={}, agent_overrides={}, arms={}, evaluate_on=(),
                 evaluate_episodes=100,
                 evaluate_overrides={},
-                evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0)
+                evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0,
+                requires=())
 
 
 def load_sweep(path):
@@ -156,6 +158,16 @@ def expand(sweep):
     assignment = dict(zip(paths, values))
     runs.append((_name(assignment), assignment))
   return runs
+
+
+def check_requirements(sweep, sweep_path):
+  """Raises ConfigError naming the files the sweep's `requires` lists
+  ((path, the sweep file that makes it) pairs) that are not there yet."""
+  missing = {path: maker for path, maker in sweep.requires
+             if not os.path.isfile(paths.resolve_path(path))}
+  if missing:
+    needs = '; '.join(f'{path} (made by {maker})' for path, maker in missing.items())
+    raise ConfigError(f'sweep file {sweep_path} needs files not made yet: {needs}')
 
 
 def select(runs, only):
@@ -282,6 +294,7 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
   """
   import ray  # pylint: disable=g-import-not-at-top  (an optional extra)
   sweep = load_sweep(sweep_path)
+  check_requirements(sweep, sweep_path)
   runs = select(expand(sweep), only)
   for _, assignment in runs:
     build_config(sweep, assignment)  # every run's config is valid before any starts

@@ -12,10 +12,12 @@ import time
 
 import pytest
 
+from hier_composer import paths
 from hier_composer.launch import factory
 from hier_composer.launch import run_folder
 from hier_composer.launch import sweep
 from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs.experiment import ConfigError
 from hier_composer.launch.sweeps import ADAPTATION_ARMS
 from hier_composer.launch.sweeps import COURSE_BASELINE
 
@@ -36,9 +38,16 @@ SHIPPED_SWEEPS = sorted(f for f in os.listdir(os.path.join(ROOT, 'launch', 'swee
 
 @pytest.mark.parametrize('name', SHIPPED_SWEEPS)
 def test_every_shipped_sweep_expands_into_valid_configs(name):
-  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', name))
+  path = os.path.join(ROOT, 'launch', 'sweeps', name)
+  spec = sweep.load_sweep(path)
   runs = sweep.expand(spec)
   assert runs and len({run_name for run_name, _ in runs}) == len(runs)
+  missing = [p for p, _ in spec.requires if not os.path.isfile(paths.resolve_path(p))]
+  if missing:   # made by another sweep, not yet: said in one line, before any run
+    with pytest.raises(ConfigError, match='needs files not made yet') as raised:
+      sweep.check_requirements(spec, path)
+    assert all(p in str(raised.value) for p in missing)
+    return
   for _, assignment in runs:
     experiment_config.validate(sweep.build_config(spec, assignment))
 

@@ -17,9 +17,8 @@ end with 100 episodes (seed 12345) on `train` and `shifted`:
                           started from run_rough_600k
   random_choice_finetune  the default library fine-tuned, the option drawn
                           uniformly at random at every decision
-  hierarchy_library<k>    hierarchy_finetune over a library whose runner is
-                          run_rough_600k's recipe trained again with seed k
-                          (checkpoints/rough/run_rough_600k_seed<k>.pt)
+
+The library's own pre-training seed is varied in course_ablation_libraries.py.
 
 fp32 matmuls, as the runs it is compared with.
 """
@@ -30,26 +29,23 @@ from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
 from hier_composer.launch.sweeps import TD3_SWITCHES
 
 RUNNER = ROUGH_600K_LIBRARY[0]
-LIBRARY_SEEDS = (1, 2)
 
 
-def _meta(library, **agent):
+def meta_arm(library, **agent):
+  """The fine-tuned meta-controller over `library`."""
   return {'agent': 'dqn_meta', 'overrides': {'agent': dict(
       {'option_paths': tuple(library), 'finetune': {'enabled': True}}, **agent)}}
 
 
 def arms():
   arms = {
-      'hierarchy_finetune': _meta(ROUGH_600K_LIBRARY),
-      'runner_only_finetune': _meta((RUNNER,)),
-      'runner_copies_finetune': _meta((RUNNER,) * 3),
+      'hierarchy_finetune': meta_arm(ROUGH_600K_LIBRARY),
+      'runner_only_finetune': meta_arm((RUNNER,)),
+      'runner_copies_finetune': meta_arm((RUNNER,) * 3),
       'runner_warm_td3': {'agent': 'ddpg', 'overrides': {'agent': dict(
           TD3_SWITCHES, warm_start=RUNNER)}},
-      'random_choice_finetune': _meta(ROUGH_600K_LIBRARY, meta_policy='uniform'),
+      'random_choice_finetune': meta_arm(ROUGH_600K_LIBRARY, meta_policy='uniform'),
   }
-  for seed in LIBRARY_SEEDS:
-    runner = RUNNER.replace('.pt', f'_seed{seed}.pt')
-    arms[f'hierarchy_library{seed}'] = _meta((runner,) + ROUGH_600K_LIBRARY[1:])
   return arms
 
 
