@@ -26,8 +26,9 @@ from torch.nn import functional as F
 from hier_composer.agents import checkpoint
 from hier_composer.agents import compiled_update
 from hier_composer.agents import noise
-from hier_composer.agents.core import Transition
 from hier_composer.agents.core import action_bounds
+from hier_composer.agents.core import Transition
+from hier_composer.agents.ddpg_config import EXPLORATION
 from hier_composer.agents.networks import Actor
 from hier_composer.agents.networks import Critic
 from hier_composer.agents.networks import make_adam
@@ -35,7 +36,6 @@ from hier_composer.agents.networks import seeded
 from hier_composer.agents.observations import ObservationFlattener
 from hier_composer.agents.replay import ReplayBuffer
 
-EXPLORATION = ('param', 'gaussian', 'ou')
 
 
 class DDPG:

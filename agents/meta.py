@@ -26,13 +26,13 @@ from typing import Any
 import ml_collections
 import numpy as np
 
+from hier_composer.agents import ddpg_config as ddpg_config
 from hier_composer.agents.core import Transition
 from hier_composer.agents.ddpg import DDPG
 from hier_composer.agents.dqn import DQN
 from hier_composer.agents.observations import ObservationFlattener
 from hier_composer.agents.options import OPTION_LAYER_KEYS
 from hier_composer.agents.residual import Residual
-from hier_composer.launch.configs import ddpg as ddpg_config
 
 
 def option_learner(option, finetune, observation_spec, action_spec, seed):

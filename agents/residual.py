@@ -22,10 +22,10 @@ import numpy as np
 import torch
 from dm_env import specs
 
-from hier_composer.agents.core import Transition
+from hier_composer.agents import ddpg_config as ddpg_config
 from hier_composer.agents.core import action_bounds
+from hier_composer.agents.core import Transition
 from hier_composer.agents.ddpg import DDPG
-from hier_composer.launch.configs import ddpg as ddpg_config
 
 INPUT = 'residual/input'
 

@@ -44,7 +44,7 @@ _COMMON = textwrap.dedent('''
 OURS = _COMMON + textwrap.dedent('''
     from hier_composer.agents.core import Transition
     from hier_composer.agents.ddpg import DDPG
-    from hier_composer.launch.configs import ddpg as ddpg_config
+    from hier_composer.agents import ddpg_config as ddpg_config
     torch.set_float32_matmul_precision(precision)
     config = ddpg_config.get_config()
     config.update(random_steps=warmup, learning_starts=warmup, batch_size=256,

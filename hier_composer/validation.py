@@ -105,3 +105,10 @@ def check(settings, rules, prefix='config'):
       check(value, rule, name)
     elif not rule.accepts(value):
       raise ConfigError(f'{name}={value!r}: expected {rule.expected}')
+
+
+def check_batch_fits(config, prefix):
+  """A replay smaller than a batch never yields one: the agent would not learn."""
+  if config.replay_capacity < config.batch_size:
+    raise ConfigError(f'{prefix}.replay_capacity={config.replay_capacity}: expected >= '
+                      f'{prefix}.batch_size ({config.batch_size}), or no batch is ever drawn')

@@ -38,12 +38,12 @@ import sys
 import numpy as np
 
 from hier_composer import paths
+from hier_composer.agents.meta_config import REPORT_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_LIBRARY
 from hier_composer.launch import run_folder
-from hier_composer.launch.configs import experiment as experiment_config
-from hier_composer.launch.configs.dqn_meta import REPORT_LIBRARY
-from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
-from hier_composer.launch.configs.dqn_meta import ROUGH_LIBRARY
 from hier_composer.launch import stats
+from hier_composer.launch.configs import experiment as experiment_config
 
 SMALL_FILES = ('run.json', 'config.json', 'command.txt', 'result.json', 'eval.csv',
                'episodes.csv')
@@ -146,7 +146,7 @@ def _variant_settings(agent, section):
   'finetune' or 'residual') that differ from the defaults, e.g.
   '(lr=0.0003)', '(updates_per_step=2)' or '(learner.actor_lr=0.0003)'; ''
   for the defaults."""
-  from hier_composer.launch.configs import dqn_meta  # pylint: disable=g-import-not-at-top
+  from hier_composer.agents import meta_config as dqn_meta  # pylint: disable=g-import-not-at-top
   differ = {k: v for k, v in _differing(agent[section], dqn_meta.get_config()[section]).items()
             if k.split('.')[-1] not in experiment_config.SPEED_SETTINGS}
   if 'actor_lr' in differ and differ.get('critic_lr') == differ['actor_lr']:

@@ -1,56 +1,19 @@
-"""Builds environments and agents from a config; `AGENTS` is the one
-registry of agent names."""
+"""Builds environments and agents from a config (the agents' registry is
+agents/registry.py)."""
 
-import dataclasses
 import os
-import types
-import typing
 
 import hier_composer
 from hier_composer import paths
 
 from hier_composer.agents import checkpoint
-from hier_composer.agents import core
-from hier_composer.agents import options
+from hier_composer.agents.registry import AGENTS
 
-from hier_composer.agents.a2c import A2C
-from hier_composer.agents.ddpg import DDPG
-from hier_composer.agents.dqn import DQN
-from hier_composer.agents.meta import MetaController
 from hier_composer.agents.options import Option
 from hier_composer.agents.options import OptionEnvironment
-from hier_composer.launch.configs import a2c as a2c_config
-from hier_composer.launch.configs import ddpg as ddpg_config
-from hier_composer.launch.configs import dqn as dqn_config
-from hier_composer.launch.configs import dqn_meta as dqn_meta_config
 from hier_composer.launch.configs import tasks
 
 
-@dataclasses.dataclass(frozen=True)
-class AgentKind:
-  """What the launchers need to know of an agent: its class, its config
-  module (get_config, RULES, check, experiment_overrides), whether it acts
-  through the option layer, how one of its steps reaches its learner
-  (`transition(env, timestep, action, next_timestep)` -> (Transition, env
-  steps)), and the progress counters its episodes.csv rows and result add."""
-  agent_class: type
-  config: types.ModuleType
-  uses_options: bool = False
-  transition: typing.Callable = core.transition
-  extra_columns: tuple = ()
-
-  @property
-  def extra_result_keys(self):
-    return self.extra_columns
-
-
-AGENTS = {
-    'ddpg': AgentKind(DDPG, ddpg_config),
-    'dqn': AgentKind(DQN, dqn_config),
-    'a2c': AgentKind(A2C, a2c_config),
-    'dqn_meta': AgentKind(MetaController, dqn_meta_config, uses_options=True,
-                          transition=options.transition, extra_columns=('meta_steps',)),
-}
 resolve_path = paths.resolve_path
 
 

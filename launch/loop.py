@@ -30,6 +30,7 @@ import torch
 
 from hier_composer.agents import checkpoint
 from hier_composer.agents.observations import describe_environment
+from hier_composer.agents.registry import AGENTS
 from hier_composer.launch import factory
 from hier_composer.launch import observers as observers_lib
 from hier_composer.launch import run_folder
@@ -115,7 +116,7 @@ class Run:
   def __init__(self, config, workdir, env, eval_env, agent, env_description):
     self.config, self.workdir = config, workdir
     self.env, self.eval_env, self.agent = env, eval_env, agent
-    self.kind = factory.AGENTS[config.agent.name]
+    self.kind = AGENTS[config.agent.name]
     self.env_description = env_description
     self.progress = {'step': 0, 'meta_steps': 0, 'episode': 0,
                      'next_eval': config.eval_every, 'next_checkpoint': config.checkpoint_every,

@@ -51,6 +51,7 @@ from absl import logging
 from hier_composer import check_settings
 from hier_composer import LAYOUTS
 from hier_composer import paths
+from hier_composer.agents.registry import AGENTS
 from hier_composer.launch import cli
 from hier_composer.launch import factory
 from hier_composer.launch import loop
@@ -89,16 +90,16 @@ def load_sweep(path):
     settings = dict(sweep.evaluate_overrides, **evaluation_overrides(entry, path))
     check_settings(sweep.task, settings, prefix=f'sweep file {path}: evaluation {entry!r}: task')
   for agent in sweep.agent_overrides:
-    if agent not in factory.AGENTS:
+    if agent not in AGENTS:
       raise ConfigError(f'sweep file {path}: agent_overrides names {agent!r}: expected '
-                        f'one of {sorted(factory.AGENTS)}')
+                        f'one of {sorted(AGENTS)}')
   for name, arm in sweep.arms.items():
     if not hasattr(arm, 'keys') or not set(arm.keys()) <= {'agent', 'overrides'}:
       raise ConfigError(f"sweep file {path}: arm {name!r}: expected {{'agent': name, "
                         f"'overrides': {{...}}}}, got {arm!r}")
-    if arm.get('agent') not in factory.AGENTS:
+    if arm.get('agent') not in AGENTS:
       raise ConfigError(f"sweep file {path}: arm {name!r} has agent {arm.get('agent')!r}: "
-                        f'expected one of {sorted(factory.AGENTS)}')
+                        f'expected one of {sorted(AGENTS)}')
   if 'arm' in sweep.grid and 'agent' in sweep.grid:
     raise ConfigError(f"sweep file {path}: the grid names both 'arm' and 'agent': an arm "
                       'names its agent')

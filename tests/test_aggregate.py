@@ -5,10 +5,10 @@ import os
 
 import pytest
 
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_LIBRARY
 from hier_composer.launch import aggregate
 from hier_composer.launch import plot
-from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
-from hier_composer.launch.configs.dqn_meta import ROUGH_LIBRARY
 
 
 def _fake_run(sweep_dir, name, agent, layout, returns_by_layout, agent_config=None, task=None):

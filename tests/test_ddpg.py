@@ -6,9 +6,9 @@ import torch
 
 import hier_composer
 from hier_composer.agents import compiled_update
+from hier_composer.agents import ddpg_config as ddpg_config
 from hier_composer.agents.ddpg import DDPG
 from hier_composer.launch import rollouts
-from hier_composer.launch.configs import ddpg as ddpg_config
 from tests.test_dqn import _train
 
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from hier_composer.agents import dqn_config as dqn_config
 from hier_composer.agents.core import Transition
 from hier_composer.agents.dqn import DQN
-from hier_composer.launch.configs import dqn as dqn_config
 from hier_composer.launch import rollouts
 from tests.toy_envs import Chain, PointTarget
 

@@ -13,13 +13,14 @@ import pytest
 import torch
 
 from hier_composer.agents import checkpoint
+from hier_composer.agents.registry import AGENTS
 from hier_composer.launch import cli
 from hier_composer.launch import factory
-from hier_composer.launch.configs.experiment import ConfigError
 from hier_composer.launch import loop
 from hier_composer.launch import observers
 from hier_composer.launch import run_folder
 from hier_composer.launch.configs import experiment as experiment_config
+from hier_composer.launch.configs.experiment import ConfigError
 from tests.conftest import tiny_config
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -213,7 +214,7 @@ def test_every_config_key_has_a_rule_and_the_defaults_pass():
   for agent in experiment_config.agent_names():
     config = experiment_config.get_config('obstacles', agent)
     experiment_config.validate(config)
-    rules = factory.AGENTS[agent].config.RULES
+    rules = AGENTS[agent].config.RULES
 
     def walk(node, rule, where):
       assert set(node) == set(rule), (where, sorted(set(node) ^ set(rule)))

@@ -12,16 +12,16 @@ import pytest
 import torch
 
 import hier_composer
+from hier_composer.agents import checkpoint
+from hier_composer.agents import meta_config as dqn_meta
 from hier_composer.agents.core import Transition
 from hier_composer.agents.dqn import DQN
 from hier_composer.agents.options import Option
 from hier_composer.agents.options import OptionEnvironment
-from hier_composer.agents import checkpoint
-from hier_composer.launch import rollouts
-from hier_composer.launch import loop
-from hier_composer.launch import run_folder
 from hier_composer.launch import factory
-from hier_composer.launch.configs import dqn_meta
+from hier_composer.launch import loop
+from hier_composer.launch import rollouts
+from hier_composer.launch import run_folder
 from hier_composer.launch.configs import experiment as experiment_config
 from tests.conftest import tiny_config
 from tests.test_dqn import _train

@@ -12,12 +12,12 @@ import pytest
 
 import hier_composer
 from hier_composer.agents import checkpoint
+from hier_composer.agents import dqn_config as dqn_config
+from hier_composer.agents.dqn import DQN
 from hier_composer.agents.options import Option
 from hier_composer.agents.options import OptionEnvironment
-from hier_composer.launch import rollouts
 from hier_composer.launch import loop
-from hier_composer.agents.dqn import DQN
-from hier_composer.launch.configs import dqn as dqn_config
+from hier_composer.launch import rollouts
 from tests.conftest import tiny_config
 from tests.toy_envs import Chain
 

@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 import torch
 
+from hier_composer import validation
 from hier_composer.agents import checkpoint
+from hier_composer.agents import meta_config as dqn_meta
 from hier_composer.agents.core import Transition
 from hier_composer.agents.observations import ObservationFlattener
 from hier_composer.agents.residual import Residual
@@ -13,9 +15,7 @@ from hier_composer.launch import export
 from hier_composer.launch import factory
 from hier_composer.launch import loop
 from hier_composer.launch import rollouts
-from hier_composer.launch.configs import dqn_meta
 from hier_composer.launch.configs import experiment as experiment_config
-from hier_composer import validation
 from tests import toy_envs
 
 

@@ -1,7 +1,7 @@
 """The experiment config: task x agent, plus the loop's own settings.
 
 `validate(config)` checks the whole config, nested keys included, against
-the rules declared beside each default (launch/configs/<agent>.py,
+the rules declared beside each default (agents/<agent>_config.py,
 `hier_composer.TASK_RULES`, `RULES` below) and raises a one-line
 `ConfigError` naming the first bad key. Step counts are env steps for
 every agent.
@@ -11,9 +11,9 @@ import ml_collections
 
 import hier_composer
 from hier_composer import validation as v
-from hier_composer.validation import ConfigError
-from hier_composer.launch import factory
+from hier_composer.agents.registry import AGENTS
 from hier_composer.launch.configs import tasks
+from hier_composer.validation import ConfigError
 
 MATMUL_PRECISIONS = ('highest', 'high', 'medium')
 # The seeds of evaluations outside training, named once: launch/evaluate.py
@@ -39,14 +39,25 @@ RULES = dict(
 )
 
 
+# Each agent's experiment: its run length and schedules (env steps).
+AGENT_EXPERIMENTS = {
+    'ddpg': dict(total_steps=300_000, eval_every=10_000, checkpoint_every=10_000),
+    'dqn': dict(total_steps=100_000, eval_every=10_000, checkpoint_every=10_000),
+    'a2c': dict(total_steps=1_000_000, eval_every=20_000, checkpoint_every=20_000),
+    # 200k env steps: 20k meta steps of 10 env steps.
+    'dqn_meta': dict(total_steps=200_000, eval_every=20_000, eval_episodes=5,
+                     checkpoint_every=20_000, log_every=10_000),
+}
+
+
 def agent_names():
-  return tuple(factory.AGENTS)
+  return tuple(AGENTS)
 
 
 def _agent_module(agent_name):
-  if agent_name not in factory.AGENTS:
-    raise ConfigError(f'unknown agent {agent_name!r}: expected one of {list(factory.AGENTS)}')
-  return factory.AGENTS[agent_name].config
+  if agent_name not in AGENTS:
+    raise ConfigError(f'unknown agent {agent_name!r}: expected one of {list(AGENTS)}')
+  return AGENTS[agent_name].config
 
 
 def get_config(task_name='run', agent_name='ddpg'):
@@ -71,7 +82,7 @@ def get_config(task_name='run', agent_name='ddpg'):
       # faster here and learned as well (docs/precision.md).
       matmul_precision='medium',
   ))
-  config.update(agent_module.experiment_overrides())
+  config.update(AGENT_EXPERIMENTS.get(agent_name, {}))
   return config
 
 

@@ -2,8 +2,8 @@
 
 import ml_collections
 
-from hier_composer.launch.configs.dqn_meta import REPORT_LIBRARY
-from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from hier_composer.agents.meta_config import REPORT_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
 
 # TD3's three switches on the DDPG agent (clipped double-Q, target policy
 # smoothing, delayed actor updates): the strongest flat learner here on the

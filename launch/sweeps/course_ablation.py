@@ -25,7 +25,7 @@ fp32 matmuls, as the runs it is compared with.
 
 import ml_collections
 
-from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
 from hier_composer.launch.sweeps import TD3_SWITCHES
 
 RUNNER = ROUGH_600K_LIBRARY[0]

@@ -6,7 +6,7 @@ else as course_ablation.py.
 
 import ml_collections
 
-from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
 from hier_composer.launch.sweeps import course_ablation
 from hier_composer.launch.sweeps import rough_runner_seeds
 

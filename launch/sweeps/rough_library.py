@@ -5,7 +5,7 @@ random courses, 200k env steps each; evaluated with 100 episodes on `train`,
 `shifted` and the fixed layouts of two other layout seeds. fp32 matmuls, as
 the Table 1 runs it is compared with."""
 
-from hier_composer.launch.configs.dqn_meta import ROUGH_LIBRARY as LIBRARY
+from hier_composer.agents.meta_config import ROUGH_LIBRARY as LIBRARY
 from hier_composer.launch.sweeps import meta_variant
 
 EVALUATE_ON = ('train', 'shifted', 'train@1', 'train@2')

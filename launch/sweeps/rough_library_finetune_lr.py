@@ -3,7 +3,7 @@ fine-tuned at the DDPG baseline's learning rates (3e-4 for actor and
 critic, against fine-tuning's default 1e-4): whether the options adapt to
 the course faster within the hierarchy's 200k env steps."""
 
-from hier_composer.launch.configs import ddpg
+from hier_composer.agents import ddpg_config as ddpg
 from hier_composer.launch.sweeps import meta_variant
 from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
 from hier_composer.launch.sweeps.rough_library import LIBRARY

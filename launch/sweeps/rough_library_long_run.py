@@ -6,7 +6,7 @@ the options frozen and fine-tuned, 5 seeds each on the training course,
 rough_library_finetune.py's rows (options' pre-training: 1.16M env steps
 here, 860k there)."""
 
-from hier_composer.launch.configs.dqn_meta import ROUGH_600K_LIBRARY
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
 from hier_composer.launch.sweeps import meta_variant
 from hier_composer.launch.sweeps.rough_library import EVALUATE_ON
 

@@ -4,7 +4,7 @@ training layout and on shifted layouts."""
 
 import ml_collections
 
-from hier_composer.launch.configs.dqn_meta import REPORT_LIBRARY
+from hier_composer.agents.meta_config import REPORT_LIBRARY
 
 
 def get_sweep():

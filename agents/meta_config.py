@@ -15,9 +15,8 @@ import ml_collections
 
 from hier_composer import paths
 from hier_composer import validation as v
-from hier_composer.launch import configs
-from hier_composer.launch.configs import ddpg
-from hier_composer.launch.configs import dqn
+from hier_composer.agents import ddpg_config as ddpg
+from hier_composer.agents import dqn_config as dqn
 
 
 # The report's flat-ground primitives (its experiment, Table 1); the
@@ -145,8 +144,8 @@ def check(config, prefix='config.agent'):
     raise v.ConfigError(
         f'{prefix}.interrupt_every={config.interrupt_every}: expected 0 (off) or '
         f'1..{config.steps_per_option - 1} (below steps_per_option)')
-  configs.check_batch_fits(config.finetune, f'{prefix}.finetune')
-  configs.check_batch_fits(config.residual.learner, f'{prefix}.residual.learner')
+  v.check_batch_fits(config.finetune, f'{prefix}.finetune')
+  v.check_batch_fits(config.residual.learner, f'{prefix}.residual.learner')
   ddpg.check_compiler(config.finetune, f'{prefix}.finetune')
   ddpg.check_compiler(config.residual.learner, f'{prefix}.residual.learner')
   if config.finetune.enabled and config.residual.enabled:
@@ -159,8 +158,3 @@ def check(config, prefix='config.agent'):
       raise v.ConfigError(f'{prefix}.option_paths: {path}: no such checkpoint '
                           f'({paths.where_expected(path)})')
 
-
-def experiment_overrides():
-  # 200k env steps: 20k meta steps of 10 env steps.
-  return dict(total_steps=200_000, eval_every=20_000, eval_episodes=5,
-              checkpoint_every=20_000, log_every=10_000)

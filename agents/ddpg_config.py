@@ -1,15 +1,17 @@
-"""DDPG: OpenAI Baselines' variant (layer norm + adaptive parameter noise)."""
+"""DDPG's defaults and rules: OpenAI Baselines' variant (layer norm +
+adaptive parameter noise), with TD3's switches. No torch: listing and
+checking configs imports no agent."""
 
 import os
 
 import ml_collections
 from ml_collections import config_dict
 
-from hier_composer.agents import compiled_update
-from hier_composer.agents.ddpg import EXPLORATION
 from hier_composer import paths
 from hier_composer import validation as v
-from hier_composer.launch import configs
+
+# How the actor explores in training.
+EXPLORATION = ('param', 'gaussian', 'ou')
 
 
 def get_config():
@@ -84,7 +86,7 @@ RULES = dict(
 
 def check(config, prefix='config.agent'):
   """What one key's rule cannot say."""
-  configs.check_batch_fits(config, prefix)
+  v.check_batch_fits(config, prefix)
   check_compiler(config, prefix)
   if config.warm_start:
     if not os.path.isfile(paths.resolve_path(config.warm_start)):
@@ -94,10 +96,8 @@ def check(config, prefix='config.agent'):
 
 def check_compiler(config, prefix):
   """`compile_update` needs inductor's C++ compiler: say so before a run starts."""
+  from hier_composer.agents import compiled_update  # pylint: disable=g-import-not-at-top  (torch)
   if config.compile_update and not compiled_update.compiler_available():
     raise v.ConfigError(f'{prefix}.compile_update=True: no C++ compiler (c++, g++ or '
                         'clang++) on PATH for torch.compile; install one or set it False')
 
-
-def experiment_overrides():
-  return dict(total_steps=300_000, eval_every=10_000, checkpoint_every=10_000)

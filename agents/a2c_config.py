@@ -44,6 +44,3 @@ RULES = dict(
 def check(config, prefix='config.agent'):
   del config, prefix  # every constraint is one key's
 
-
-def experiment_overrides():
-  return dict(total_steps=1_000_000, eval_every=20_000, checkpoint_every=20_000)

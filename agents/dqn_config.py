@@ -4,7 +4,6 @@ import ml_collections
 from ml_collections import config_dict
 
 from hier_composer import validation as v
-from hier_composer.launch import configs
 
 
 def get_config():
@@ -52,8 +51,5 @@ RULES = dict(
 
 def check(config, prefix='config.agent'):
   """What one key's rule cannot say."""
-  configs.check_batch_fits(config, prefix)
+  v.check_batch_fits(config, prefix)
 
-
-def experiment_overrides():
-  return dict(total_steps=100_000, eval_every=10_000, checkpoint_every=10_000)
