@@ -11,6 +11,12 @@ A checkpoint is a dict:
                and the replay buffer unless saved policy-only)
     progress   training counters, RNG states of the loop, learning curve
 
+This module is the one place that reads and writes it: `save`/`load` (the
+file), `run_payload`/`restore_run` (a training run's state), `warm_start`
+(a checkpoint's networks into a fresh learner: transfer, fine-tuned
+options), `saved_config` (what a checkpoint was trained with; evaluation
+and the option layer rebuild its policy from it).
+
 Only tensors, numbers, strings, lists and dicts, so `torch.load(...,
 weights_only=True)` reads it and a checkpoint cannot run code. Writes go to
 a temporary file in the same folder, fsync'ed and renamed over the target,
@@ -89,6 +95,47 @@ def load(path: str | os.PathLike, agent: str | None = None,
   if env is not None:
     check_env(path, payload['env'], env)
   return payload
+
+
+def run_payload(agent_name: str, config_json: str, env: Mapping[str, Any],
+                state: Mapping[str, Any], progress: Mapping[str, Any]) -> dict[str, Any]:
+  """A training run's checkpoint: its agent's name, config (JSON text),
+  environment description, agent state and progress counters."""
+  return {'agent': agent_name, 'config': config_json, 'env': dict(env), 'state': dict(state),
+          'progress': dict(progress)}
+
+
+def restore_run(path: str | os.PathLike, agent: Any, agent_name: str,
+                env: Mapping[str, Any]) -> dict[str, Any]:
+  """Loads a run's checkpoint into `agent` (checked against its name and
+  environment description); returns the run's progress counters."""
+  payload = load(path, agent=agent_name, env=env)
+  agent.load_state_dict(payload['state'])
+  progress = payload['progress']
+  progress.setdefault('meta_steps', 0)  # written before the counter existed
+  return progress
+
+
+def saved_config(payload: Mapping[str, Any]) -> dict[str, Any]:
+  """The experiment config a checkpoint was trained with, as a dict."""
+  return json.loads(payload['config'])
+
+
+def warm_start(learner: Any, payload: Mapping[str, Any], what: str,
+               noise_from_checkpoint: bool = False) -> None:
+  """A checkpoint's networks (actor, critics, targets) into a fresh DDPG
+  `learner`, whose parameter noise then explores around the loaded actor:
+  at its own initial scale, or (`noise_from_checkpoint`, where the
+  checkpoint saved one) at the checkpoint's adapted scale. `what` names the
+  source in errors."""
+  learner.load_networks(payload['state'], what)
+  if learner.param_noise is None:
+    return
+  if noise_from_checkpoint:
+    if not payload['state'].get('param_noise'):
+      return
+    learner.param_noise.load_state_dict(payload['state']['param_noise'])
+  learner.param_noise.perturb(learner.actor, learner.generator)
 
 
 def check_env(path: str | os.PathLike, saved: Mapping[str, Any],

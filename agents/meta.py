@@ -20,13 +20,13 @@ RNG); with frozen options and no residual it is exactly the DQN's.
 from __future__ import annotations
 
 from collections.abc import Mapping
-import json
 from typing import Any
 
 import ml_collections
 import numpy as np
 
-from hier_composer.agents import ddpg_config as ddpg_config
+from hier_composer.agents import checkpoint
+from hier_composer.agents import ddpg_config
 from hier_composer.agents.core import Transition
 from hier_composer.agents.ddpg import DDPG
 from hier_composer.agents.dqn import DQN
@@ -43,7 +43,7 @@ def option_learner(option, finetune, observation_spec, action_spec, seed):
   randomness of its own seed."""
   payload = option.checkpoint
   config = ddpg_config.get_config()  # the defaults of settings saved before they existed
-  config.update(ml_collections.ConfigDict(json.loads(payload['config'])).agent)
+  config.update(ml_collections.ConfigDict(checkpoint.saved_config(payload)).agent)
   config.update(actor_lr=finetune.actor_lr, critic_lr=finetune.critic_lr,
                 batch_size=finetune.batch_size, replay_capacity=finetune.replay_capacity,
                 random_steps=0, random_steps_after_reset=0,
@@ -52,10 +52,7 @@ def option_learner(option, finetune, observation_spec, action_spec, seed):
                 compile_update=finetune.compile_update)
   learner = DDPG(observation_spec, action_spec, config, seed,
                  observation_keys=option.observation_keys)
-  learner.load_networks(payload['state'], f'option {option.name!r}')
-  if learner.param_noise is not None and payload['state'].get('param_noise'):
-    learner.param_noise.load_state_dict(payload['state']['param_noise'])
-    learner.param_noise.perturb(learner.actor, learner.generator)
+  checkpoint.warm_start(learner, payload, f'option {option.name!r}', noise_from_checkpoint=True)
   return learner
 
 

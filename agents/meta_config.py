@@ -20,10 +20,10 @@ from hier_composer.agents import dqn_config as dqn
 
 
 # The report's flat-ground primitives (its experiment, Table 1); the
-# rough-ground library (docs/library.md: 860k env steps of pre-training in
+# rough-ground library (docs/experiments/composable_library/: 860k env steps of pre-training in
 # all); the same with `run_rough` trained on to 600k env steps (1.16M in all;
-# docs/library.md, "Longer pre-training"), the default: its frozen
-# meta-controller returned the most on the course (docs/results.md).
+# same page), the default: its frozen meta-controller returned the most
+# on the course.
 REPORT_LIBRARY = ('checkpoints/report/run.pt', 'checkpoints/report/jump_high.pt',
                   'checkpoints/report/jump_far.pt')
 ROUGH_LIBRARY = ('checkpoints/rough/run_rough.pt', 'checkpoints/rough/jump_far_rough.pt',

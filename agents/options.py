@@ -37,7 +37,6 @@ distribution.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-import json
 import os
 
 import dm_env
@@ -58,7 +57,7 @@ OPTION_LAYER_KEYS = ('option/active', 'option/elapsed')
 
 
 def _ddpg_actor(payload):
-  config = ml_collections.ConfigDict(json.loads(payload['config'])).agent
+  config = ml_collections.ConfigDict(checkpoint.saved_config(payload)).agent
   description = payload['env']
   obs_size = sum(int(np.prod(s)) for s in description['observation']['shapes'].values())
   action = description['action']

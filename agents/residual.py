@@ -3,7 +3,7 @@ al. 2018; Johannink et al. 2019) on top of the hierarchy.
 
 One DDPG learner whose action is a bounded correction added to the action
 of whichever option runs, so the hierarchy's low-level control is not
-capped by what its options can do (their crossing of blocks, docs/results.md).
+capped by what its options can do (their crossing of blocks, docs/experiments/composable_library/).
 Unlike fine-tuning, which splits the course's transitions between the
 options' learners, this one learner learns from every low-level transition.
 
@@ -22,7 +22,7 @@ import numpy as np
 import torch
 from dm_env import specs
 
-from hier_composer.agents import ddpg_config as ddpg_config
+from hier_composer.agents import ddpg_config
 from hier_composer.agents.core import action_bounds
 from hier_composer.agents.core import Transition
 from hier_composer.agents.ddpg import DDPG

@@ -1,9 +1,9 @@
 r"""Copies generated tables into the hand-written docs, so they never drift.
 
 `launch/aggregate.py` writes its tables to files of their own
-(docs/rough_library.md, docs/issue12_summary.md, ...); docs/results.md and
-docs/terrains.md quote some of them beside their prose. Each quoted block
-follows a marker naming its source:
+(docs/rough_library.md, docs/rough_library_summary.md, ...); the experiment
+pages (docs/experiments/<name>/README.md) quote some of them beside their
+prose. Each quoted block follows a marker naming its source:
 
     <!-- generated: docs/rough_library.md, table 3 -->
     | method | ... |            (the source's 3rd table, replaced as a whole)
@@ -11,8 +11,8 @@ follows a marker naming its source:
     <!-- generated: docs/rough_library.md, line "Best final return:" -->
     Best final return: ...     (the source's first line with that prefix)
 
-    python docs/splice_tables.py docs/results.md docs/terrains.md          # rewrite
-    python docs/splice_tables.py --check docs/results.md docs/terrains.md  # exit 1 if stale
+    python docs/splice_tables.py docs/experiments/*/README.md          # rewrite
+    python docs/splice_tables.py --check docs/experiments/*/README.md  # exit 1 if stale
 
 Paths in markers are relative to the repository root. The quoted block
 sits directly under its marker: a table marker replaces the table there

@@ -3,8 +3,8 @@
 Composer's observation `Updater` schedules buffered, delayed and aggregated
 observations; with plain observables (update every physics step, a buffer
 of one, no delay, corruptor or aggregator) all that bookkeeping yields just
-the latest value, yet it took over half of a control step here (dm_control
-issue 98). For such observables this environment reads each one once, after
+the latest value, yet it took over half of a control step here (reported
+upstream: github.com/google-deepmind/dm_control/issues/98). For such observables this environment reads each one once, after
 the control step. Any other observable configuration falls back to
 Composer's own `Updater`, so behaviour never changes, only cost.
 """

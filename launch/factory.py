@@ -95,6 +95,4 @@ def warm_start(agent, config, env_description):
             if payload['env']['observation'] != env_description['observation'] else '')
     raise checkpoint.CheckpointError(
         f'config.agent.warm_start={config.agent.warm_start}: {e}{hint}') from None
-  agent.load_networks(payload['state'], f'config.agent.warm_start={config.agent.warm_start}')
-  if agent.param_noise is not None:  # explore around the loaded actor
-    agent.param_noise.perturb(agent.actor, agent.generator)
+  checkpoint.warm_start(agent, payload, f'config.agent.warm_start={config.agent.warm_start}')

@@ -129,19 +129,16 @@ class Run:
     return os.path.join(self.workdir, name)
 
   def save_checkpoint(self):
-    state = dict(self.progress, env_rng=checkpoint.numpy_rng_state(self.env.random_state),
-                 eval_env_rng=checkpoint.numpy_rng_state(self.eval_env.random_state),
-                 torch_rng=torch.get_rng_state())
-    checkpoint.save(self.path(run_folder.CHECKPOINT), {
-        'agent': self.config.agent.name, 'config': self.config.to_json_best_effort(),
-        'env': self.env_description, 'state': self.agent.state_dict(), 'progress': state})
+    progress = dict(self.progress, env_rng=checkpoint.numpy_rng_state(self.env.random_state),
+                    eval_env_rng=checkpoint.numpy_rng_state(self.eval_env.random_state),
+                    torch_rng=torch.get_rng_state())
+    checkpoint.save(self.path(run_folder.CHECKPOINT), checkpoint.run_payload(
+        self.config.agent.name, self.config.to_json_best_effort(), self.env_description,
+        self.agent.state_dict(), progress))
 
   def restore_checkpoint(self):
-    payload = checkpoint.load(self.path(run_folder.CHECKPOINT), agent=self.config.agent.name,
-                              env=self.env_description)
-    self.agent.load_state_dict(payload['state'])
-    progress = payload['progress']
-    progress.setdefault('meta_steps', 0)  # written before the counter existed
+    progress = checkpoint.restore_run(self.path(run_folder.CHECKPOINT), self.agent,
+                                      self.config.agent.name, self.env_description)
     checkpoint.set_numpy_rng_state(self.env.random_state, progress.pop('env_rng'))
     checkpoint.set_numpy_rng_state(self.eval_env.random_state, progress.pop('eval_env_rng'))
     torch.set_rng_state(progress.pop('torch_rng'))

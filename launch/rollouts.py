@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import collections
 from collections.abc import Callable, Mapping
-import json
 import os
 from typing import Any
 
@@ -95,7 +94,7 @@ def load_config(path: str | os.PathLike, task_name: str | None = None,
   """The config saved in checkpoint `path`, on `task_name` (default: its
   own) with `task_overrides` applied and checked: (payload, config)."""
   payload = checkpoint.load(path)
-  config = experiment_config.from_saved(json.loads(payload['config']))
+  config = experiment_config.from_saved(checkpoint.saved_config(payload))
   if task_name and task_name != config.task.name:
     config.task = tasks.get_config(task_name)
   task_overrides = dict(task_overrides or {})

@@ -232,6 +232,7 @@ def run_status(sweep, run_dir, total_steps):
 def sweep_status(sweep_path, sweep_dir, only=None):
   """{run name: run_status(...)} for the sweep's runs (`only`: as run_sweep's)."""
   sweep = load_sweep(sweep_path)
+  check_requirements(sweep, sweep_path)
   return {name: run_status(sweep, os.path.join(sweep_dir, name),
                            build_config(sweep, assignment).total_steps)
           for name, assignment in select(expand(sweep), only)}

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from hier_composer.agents import a2c_config as a2c_config
+from hier_composer.agents import a2c_config
 from hier_composer.agents.a2c import A2C
 from hier_composer.launch import rollouts
 from tests.test_dqn import _train

@@ -6,7 +6,7 @@ import torch
 
 import hier_composer
 from hier_composer.agents import compiled_update
-from hier_composer.agents import ddpg_config as ddpg_config
+from hier_composer.agents import ddpg_config
 from hier_composer.agents.ddpg import DDPG
 from hier_composer.launch import rollouts
 from tests.test_dqn import _train

@@ -1,5 +1,6 @@
 """The docs quote generated tables through docs/splice_tables.py markers."""
 
+import glob
 import importlib.util
 import os
 
@@ -84,6 +85,16 @@ def test_splice_names_a_bad_marker(marker, message):
     splice_tables.splice(f'x\n{marker}\n', _read)
 
 
+def _quoting_docs():
+  """Every hand-written page that may quote generated tables: the experiment
+  pages, the guide and the README (a page without markers passes as it is)."""
+  pages = [os.path.join(ROOT, 'README.md')]
+  for folder in ('experiments', 'guide'):
+    pages += glob.glob(os.path.join(ROOT, 'docs', folder, '**', '*.md'), recursive=True)
+  return sorted(pages)
+
+
 def test_the_docs_quote_their_sources_as_they_are():
-  docs = [os.path.join(ROOT, 'docs', name) for name in ('results.md', 'terrains.md')]
+  docs = _quoting_docs()
+  assert any(os.sep + 'experiments' + os.sep in page for page in docs)
   assert splice_tables.main(['--check'] + docs) == 0

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hier_composer.agents import dqn_config as dqn_config
+from hier_composer.agents import dqn_config
 from hier_composer.agents.core import Transition
 from hier_composer.agents.dqn import DQN
 from hier_composer.launch import rollouts

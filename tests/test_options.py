@@ -12,7 +12,7 @@ import pytest
 
 import hier_composer
 from hier_composer.agents import checkpoint
-from hier_composer.agents import dqn_config as dqn_config
+from hier_composer.agents import dqn_config
 from hier_composer.agents.dqn import DQN
 from hier_composer.agents.options import Option
 from hier_composer.agents.options import OptionEnvironment

@@ -79,7 +79,7 @@ def get_config(task_name='run', agent_name='ddpg'):
       # float32 matmuls: 'highest' (true fp32), 'high' or 'medium' (bf16 inputs,
       # fp32 accumulate, where the CPU has bf16 matrix units, else fp32); see
       # torch's set_float32_matmul_precision. 'medium' trains DDPG 10-15%
-      # faster here and learned as well (docs/precision.md).
+      # faster here and learned as well (docs/experiments/baselines/, "Precision").
       matmul_precision='medium',
   ))
   config.update(AGENT_EXPERIMENTS.get(agent_name, {}))

@@ -56,7 +56,7 @@ def _course_observation_keys():
 
 
 def adaptation(terrain, total_steps=200_000, eval_every=10_000, extra_arms=()):
-  """The adaptation benchmark on one terrain (docs/terrains.md): each arm of
+  """The adaptation benchmark on one terrain (docs/experiments/adaptation_benchmark/): each arm of
   ADAPTATION_ARMS, 5 seeds of `total_steps` env steps on the terrain's fixed
   training layout, evaluated during training every `eval_every` env steps
   (the learning curves) and at the end with 100 episodes on it, on shifted

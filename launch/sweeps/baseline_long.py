@@ -1,4 +1,4 @@
-"""The baseline at the hierarchy's total env steps (issue 12, pre-training
+"""The baseline at the hierarchy's total env steps (pre-training
 counted): baseline_td3.py's runs on the fixed training course (DDPG with
 TD3's switches, the stronger flat learner here) for 1.36M env steps, the
 default library's 1.16M of pre-training plus the meta-controller's 200k,

@@ -1,5 +1,5 @@
-"""Fine-tuning the primitives while the meta-controller learns (issue 5,
-variant b): 5 seeds on the training course, 100k env steps (10k meta
+"""Fine-tuning the primitives while the meta-controller learns (a variant of
+Table 1): 5 seeds on the training course, 100k env steps (10k meta
 steps, half the frozen runs' budget), evaluated like Table 1."""
 
 from hier_composer.launch.sweeps import meta_variant

@@ -1,4 +1,4 @@
-"""Interruptible options (issue 5, variant a): the meta-controller decides
+"""Interruptible options (a variant of Table 1): the meta-controller decides
 every 5 env steps instead of 10; 5 seeds on the training course, 200k env
 steps (40k meta steps, the frozen runs' budget), evaluated like Table 1."""
 

@@ -4,7 +4,7 @@ against 1): whether more learning from the same 200k env steps moves the
 fine-tuned hierarchy further. Costs about twice the fine-tuning's compute.
 The critic-only warm-up (`finetune.critic_warmup`, 5,000) counts updates,
 as it does at 1 per step, so here the actors start after half as many of
-their option's env steps (2,500). Run for seed 0 only (session 10): it
+their option's env steps (2,500). Run for seed 0 only: it
 returned less than the default's seed 0 for twice the compute."""
 
 from hier_composer.launch.sweeps import meta_variant

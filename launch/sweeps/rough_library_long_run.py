@@ -1,4 +1,4 @@
-"""Longer pre-training where it pays (issue 12): the rough library with
+"""Longer pre-training where it pays: the rough library with
 `run_rough` trained on to 600k env steps (checkpoints/rough/run_rough_600k.pt:
 the same run continued from its 300k checkpoint, its card has the commands),
 the options frozen and fine-tuned, 5 seeds each on the training course,

@@ -1,4 +1,4 @@
-"""Flip-aware meta training over the default library (issue 12's flips
+"""Flip-aware meta training over the default library (the flips
 target): rough_library_long_run.py's fine-tuned arm, with a fall (lying on
 the back) ending the training episode at a cost of 100, as
 rough_library_flip_aware.py did for the library before it. 5 seeds on the

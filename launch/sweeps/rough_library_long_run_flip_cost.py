@@ -1,4 +1,4 @@
-"""Flip-aware meta training by cost instead of termination (issue 12's flips
+"""Flip-aware meta training by cost instead of termination (the flips
 target): rough_library_long_run.py's fine-tuned arm, with each flip costing
 100 reward on the step it happens (`flip_penalty`; the fall cost of
 rough_library_long_run_flip_aware.py) and the episode going on, so the

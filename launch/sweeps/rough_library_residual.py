@@ -1,4 +1,4 @@
-"""The residual ingredient (issue 12): the frozen rough-ground library with
+"""The residual ingredient: the frozen rough-ground library with
 one residual learner correcting every option's action
 (`residual.enabled`, agents/residual.py), on the training course, against
 the frozen and the fine-tuned hierarchies of rough_library.py and
