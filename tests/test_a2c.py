@@ -4,8 +4,7 @@ import numpy as np
 
 from hier_composer.agents import a2c_config
 from hier_composer.agents.a2c import A2C
-from hier_composer.launch import rollouts
-from tests.test_dqn import _train
+from tests import toy_envs
 from tests.toy_envs import PointTarget
 
 
@@ -14,9 +13,9 @@ def test_a2c_learns_to_reach_the_target():
   config.update(lr=3e-3, n_steps=10, ent_coef=0.0)
   env = PointTarget(seed=0)
   agent = A2C(env.observation_spec(), env.action_spec(), config, 0)
-  before = np.mean(rollouts.evaluate(PointTarget(seed=1), agent, 20)['returns'])
-  _train(env, agent, 30_000)
-  after = np.mean(rollouts.evaluate(PointTarget(seed=1), agent, 20)['returns'])
+  before = np.mean(toy_envs.returns(PointTarget(seed=1), agent, 20))
+  toy_envs.train(env, agent, 30_000)
+  after = np.mean(toy_envs.returns(PointTarget(seed=1), agent, 20))
   # Untrained: ~-17 (standing still) or worse; moving to the goal: ~-3.
   assert after > -6.0 and after > before + 6.0, (before, after)
 

@@ -8,8 +8,7 @@ import hier_composer
 from hier_composer.agents import compiled_update
 from hier_composer.agents import ddpg_config
 from hier_composer.agents.ddpg import DDPG
-from hier_composer.launch import rollouts
-from tests.test_dqn import _train
+from tests import toy_envs
 
 
 def _config(**overrides):
@@ -38,10 +37,10 @@ def test_ddpg_learns_to_run_within_a_few_thousand_steps():
   # a quarter of the suite time of the default sizes.
   agent = _agent(env, random_steps=1_000, learning_starts=1_000, hidden_sizes=(64, 64),
                  batch_size=64, actor_lr=1e-3, critic_lr=1e-3)
-  _train(env, agent, 4_000)
+  toy_envs.train(env, agent, 4_000)
   def mean_return(policy):
     eval_env = hier_composer.load('run', random_state=100, time_limit=25.0)
-    return np.mean(rollouts.evaluate(eval_env, policy, 3)['returns'])
+    return np.mean(toy_envs.returns(eval_env, policy, 3))
   random_return, trained = mean_return(_RandomPolicy(0)), mean_return(agent)
   # Random actions score about -150 over 500 steps (control cost, no net
   # progress); +120 over them is 0.25 m/s more forward speed on average.

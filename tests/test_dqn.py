@@ -4,22 +4,9 @@ import numpy as np
 import pytest
 
 from hier_composer.agents import dqn_config
-from hier_composer.agents.core import Transition
 from hier_composer.agents.dqn import DQN
-from hier_composer.launch import rollouts
+from tests import toy_envs
 from tests.toy_envs import Chain, PointTarget
-
-
-def _train(env, agent, steps):
-  timestep = env.reset()
-  for _ in range(steps):
-    action = agent.select_action(timestep.observation, explore=True)
-    next_timestep = env.step(action)
-    agent.observe(Transition(timestep.observation, action, next_timestep.reward,
-                             next_timestep.discount, next_timestep.observation,
-                             next_timestep.last()))
-    agent.update()
-    timestep = env.reset() if next_timestep.last() else next_timestep
 
 
 def _config():
@@ -34,9 +21,9 @@ def _config():
 def test_dqn_solves_the_chain(seed):
   env = Chain()
   agent = DQN(env.observation_spec(), env.action_spec(), _config(), seed)
-  before = rollouts.evaluate(env, agent, 1)['returns'][0]
-  _train(env, agent, 4_000)
-  after = rollouts.evaluate(env, agent, 1)['returns'][0]
+  before = toy_envs.returns(env, agent, 1)[0]
+  toy_envs.train(env, agent, 4_000)
+  after = toy_envs.returns(env, agent, 1)[0]
   assert after == pytest.approx(env.optimal_return)
   assert before < env.optimal_return - 0.5
 
@@ -60,7 +47,7 @@ def test_dqn_rejects_continuous_actions():
 def test_state_dict_round_trip_gives_the_same_greedy_actions():
   env = Chain()
   agent = DQN(env.observation_spec(), env.action_spec(), _config(), 0)
-  _train(env, agent, 500)
+  toy_envs.train(env, agent, 500)
   clone = DQN(env.observation_spec(), env.action_spec(), _config(), 1)
   clone.load_state_dict(agent.state_dict())
   obs = env.reset().observation

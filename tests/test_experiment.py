@@ -21,24 +21,11 @@ from hier_composer.launch import observers
 from hier_composer.launch import run_folder
 from hier_composer.launch.configs import experiment as experiment_config
 from hier_composer.launch.configs.experiment import ConfigError
+from tests.conftest import SMALL
 from tests.conftest import tiny_config
+from tests.conftest import train_process
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-# A DDPG run small enough for CI: 100-step episodes, tiny networks.
-SMALL = ['--task=run', '--agent=ddpg', '--seed=3',
-         '--config.task.time_limit=5.0', '--config.total_steps=700',
-         '--config.checkpoint_every=300', '--config.eval_every=500',
-         '--config.eval_episodes=1', '--config.log_every=100',
-         '--config.agent.hidden_sizes=(32, 32)', '--config.agent.batch_size=32',
-         '--config.agent.random_steps=200', '--config.agent.learning_starts=200']
-
-
-def _train(workdir, *extra):
-  return subprocess.Popen([sys.executable, os.path.join(ROOT, 'launch', 'train.py'),
-                           *SMALL, f'--workdir={workdir}', *extra],
-                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
 
 def _state(workdir):
   return checkpoint.load(os.path.join(workdir, run_folder.CHECKPOINT))['state']
@@ -48,14 +35,14 @@ def _state(workdir):
 def reference(tmp_path_factory):
   """The uninterrupted run the interrupted ones are compared with."""
   workdir = tmp_path_factory.mktemp('reference') / 'run'
-  assert _train(workdir).wait(timeout=300) == 0
+  assert train_process(workdir).wait(timeout=300) == 0
   return workdir
 
 
 @pytest.mark.parametrize('sig', [signal.SIGKILL, signal.SIGINT])
 def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, reference, sig):
   killed = tmp_path / 'killed'
-  process = _train(killed)
+  process = train_process(killed)
   checkpoint_file = killed / run_folder.CHECKPOINT
   deadline = time.time() + 300
   while not checkpoint_file.exists() and time.time() < deadline:
@@ -76,7 +63,7 @@ def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, reference, 
       assert int(list(csv.DictReader(f))[-1]['step']) == killed_at
     assert killed_at >= first_checkpoint
 
-  assert _train(killed, '--resume').wait(timeout=300) == 0
+  assert train_process(killed, '--resume').wait(timeout=300) == 0
   for name, tensor in _state(reference)['actor'].items():
     torch.testing.assert_close(_state(killed)['actor'][name], tensor, rtol=0, atol=0)
   ref_result = json.loads((reference / run_folder.RESULT).read_text())
@@ -90,7 +77,7 @@ def test_resume_after_a_kill_matches_the_uninterrupted_run(tmp_path, reference, 
 
 def test_outputs_and_refusal_to_overwrite(tmp_path):
   workdir = tmp_path / 'run'
-  process = _train(workdir, '--config.total_steps=300')
+  process = train_process(workdir, '--config.total_steps=300')
   out, err = process.communicate(timeout=300)
   assert process.returncode == 0, err
   done = out[out.index('done:'):].splitlines()
@@ -106,7 +93,7 @@ def test_outputs_and_refusal_to_overwrite(tmp_path):
   payload = torch.load(workdir / 'checkpoint.pt', weights_only=True)
   assert payload['agent'] == 'ddpg' and payload['progress']['step'] == 300
   assert payload['env']['observation']['keys'][0] == 'walker/joints_pos'
-  again = _train(workdir, '--config.total_steps=300')
+  again = train_process(workdir, '--config.total_steps=300')
   _, err = again.communicate(timeout=300)
   assert again.returncode != 0 and 'pass --resume' in err
   assert 'Traceback' not in err

@@ -1,5 +1,6 @@
 """Importing the package on a machine without a display prints nothing."""
 
+import ctypes.util
 import os
 import subprocess
 import sys
@@ -15,7 +16,10 @@ def test_import_without_display_prints_no_gl_warnings():
        'print(os.environ["MUJOCO_GL"])'],
       env=env, capture_output=True, text=True, timeout=120, check=True)
   assert 'GLFW' not in result.stderr and 'DISPLAY' not in result.stderr, result.stderr
-  assert result.stdout.strip() in ('egl', 'osmesa', 'disable')
+  # The first library present, in the package's order of preference.
+  expected = next((backend for backend, library in (('egl', 'EGL'), ('osmesa', 'OSMesa'))
+                   if ctypes.util.find_library(library)), 'disable')
+  assert result.stdout.strip() == expected
 
 
 def test_explicit_backend_is_respected():

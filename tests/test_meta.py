@@ -24,7 +24,7 @@ from hier_composer.launch import rollouts
 from hier_composer.launch import run_folder
 from hier_composer.launch.configs import experiment as experiment_config
 from tests.conftest import tiny_config
-from tests.test_dqn import _train
+from tests import toy_envs
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHIPPED = [os.path.join(ROOT, p) for p in dqn_meta.get_config().option_paths]
@@ -74,7 +74,7 @@ def test_dqn_learns_to_pick_the_running_option_on_flat_ground():
                 target_update_every=100, batch_size=64)
   env = meta_env(0)
   agent = DQN(env.observation_spec(), env.action_spec(), config, seed=0)
-  _train(env, agent, 1_500)
+  toy_envs.train(env, agent, 1_500)
   learned = np.mean(rollouts.evaluate(meta_env(1), agent, 3)['returns'])
   always_run = np.mean(rollouts.evaluate(meta_env(1), _Always(0), 3)['returns'])
   always_jump = np.mean(rollouts.evaluate(meta_env(1), _Always(1), 3)['returns'])

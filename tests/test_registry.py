@@ -36,7 +36,7 @@ def test_every_task_loads_and_is_listed():
     (lambda: hier_composer.load('run', random_state='abc'),
      r"random_state='abc': expected None, an integer >= 0 or a numpy RandomState"),
     (lambda: hier_composer.load('run', control_timestep=0.0), r'control_timestep=0.0'),
-    (lambda: hier_composer.load('run', control_timestep=0.015), r'divisible|multiple|control_timestep'),
+    (lambda: hier_composer.load('run', control_timestep=0.015), r'run.control_timestep=0.015: expected a whole multiple of physics_timestep \(0.01\)'),
     (lambda: hier_composer.load('hurdles', reward='shaped'),
      r"hurdles.reward='shaped': expected one of \['dense', 'sparse'\]"),
     (lambda: hier_composer.load('gaps', gap_width=(0.0, 0.5)), r'gaps.gap_width=\(0.0, 0.5\)'),

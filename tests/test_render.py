@@ -13,7 +13,8 @@ from hier_composer import render
 @pytest.fixture(scope='module')
 def env():
   if os.environ.get('MUJOCO_GL') == 'disable':
-    pytest.skip('no OpenGL library on this machine')
+    pytest.fail('no OpenGL library for headless rendering (EGL or OSMesa): install Mesa\'s '
+                'software EGL (libegl1 libegl-mesa0 libgl1-mesa-dri), as .ci/run does')
   env = hier_composer.load('obstacles', random_state=0)
   env.reset()
   return env

@@ -15,7 +15,7 @@ from hier_composer.launch import run_folder
 from hier_composer.launch.configs.experiment import ConfigError
 from hier_composer.launch.run_folder import RunFolderError
 from tests.conftest import tiny_config
-from tests.test_experiment import _train
+from tests.conftest import train_process
 
 
 def _config(total_steps):
@@ -33,13 +33,13 @@ def _steps(path):
 
 def test_a_second_run_on_a_held_workdir_exits_at_once_naming_the_holder(tmp_path):
   workdir = tmp_path / 'run'
-  first = _train(workdir, '--config.total_steps=100000')
+  first = train_process(workdir, '--config.total_steps=100000')
   deadline = time.time() + 120
   lock = workdir / run_folder.LOCK
   while not (lock.exists() and lock.read_text().strip()) and time.time() < deadline:
     time.sleep(0.05)
   try:
-    second = _train(workdir, '--resume', '--config.total_steps=100000')
+    second = train_process(workdir, '--resume', '--config.total_steps=100000')
     _, err = second.communicate(timeout=120)
     assert second.returncode != 0
     assert f'is in use by process {first.pid}' in err.strip().splitlines()[-1], err

@@ -264,18 +264,22 @@ def test_a_sweep_with_a_bad_config_fails_before_any_run_starts(tmp_path):
 @pytest.mark.parametrize('name', ['table1', 'finetune', 'finetune_long', 'interrupt',
                                   'interrupt_random'])
 def test_the_shipped_sweeps_keep_the_budgets_of_their_archived_runs(name):
-  # Env steps now, as the archived runs read after docs/runs/to_env_steps.py.
+  # The archived runs' budgets (tests/data/archived_budgets.json, read from
+  # their config.json files), in env steps.
+  with open(os.path.join(ROOT, 'tests', 'data', 'archived_budgets.json')) as f:
+    archived_runs = json.load(f)['runs'][name]
   spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', f'{name}.py'))
-  for run_name, assignment in sweep.expand(spec):
+  runs = sweep.expand(spec)
+  assert sorted(run_name for run_name, _ in runs) == sorted(archived_runs)
+  for run_name, assignment in runs:
     config = sweep.build_config(spec, assignment)
-    with open(os.path.join(ROOT, 'docs', 'runs', name, run_name, 'config.json')) as f:
-      archived = json.load(f)
+    archived = archived_runs[run_name]
     for key in ('total_steps', 'eval_every', 'checkpoint_every'):
       assert config[key] == archived[key], (run_name, key)
     # The same options: the report's library, named by its old paths then.
-    if 'option_paths' in archived['agent']:
-      assert [factory.resolve_path(p) for p in config.agent.option_paths] == [
-          factory.resolve_path(p) for p in archived['agent']['option_paths']], run_name
+    if 'option_paths' in archived:
+      assert [paths.resolve_path(p) for p in config.agent.option_paths] == [
+          paths.resolve_path(p) for p in archived['option_paths']], run_name
 
 
 def test_status_reads_each_runs_progress_from_its_folder(tmp_path):

@@ -1,8 +1,36 @@
-"""Small dm_env environments with known optimal behaviour, for learning tests."""
+"""Small dm_env environments with known optimal behaviour, and the loops
+the agents' unit tests drive them with (the agents alone, no launcher)."""
 
 import dm_env
 from dm_env import specs
 import numpy as np
+
+from hier_composer.agents.core import Transition
+
+
+def train(env, agent, steps):
+  """`steps` agent steps of act, observe, update, resetting at episode ends."""
+  timestep = env.reset()
+  for _ in range(steps):
+    action = agent.select_action(timestep.observation, explore=True)
+    next_timestep = env.step(action)
+    agent.observe(Transition(timestep.observation, action, next_timestep.reward,
+                             next_timestep.discount, next_timestep.observation,
+                             next_timestep.last()))
+    agent.update()
+    timestep = env.reset() if next_timestep.last() else next_timestep
+
+
+def returns(env, agent, episodes):
+  """The returns of `episodes` episodes with explore=False."""
+  totals = []
+  for _ in range(episodes):
+    timestep, total = env.reset(), 0.0
+    while not timestep.last():
+      timestep = env.step(agent.select_action(timestep.observation, explore=False))
+      total += timestep.reward
+    totals.append(total)
+  return totals
 
 
 class Chain(dm_env.Environment):
