@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import hier_composer
-from hier_composer.registry import MIN_GEOM_WINDOW
+from hier_composer.tasks.specs.terrain_common import MIN_GEOM_WINDOW
 from hier_composer.registry import TERRAIN_TASKS
 from hier_composer.tasks import terrain
 
