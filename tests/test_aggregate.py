@@ -7,8 +7,10 @@ import pytest
 
 from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
 from hier_composer.agents.meta_config import ROUGH_LIBRARY
-from hier_composer.launch import aggregate
 from hier_composer.launch import plot
+from hier_composer.launch.results import methods
+from hier_composer.launch.results import run_files
+from hier_composer.launch.results import tables
 
 
 def _fake_run(sweep_dir, name, agent, layout, returns_by_layout, agent_config=None, task=None):
@@ -27,8 +29,8 @@ def test_aggregate_matches_the_runs(tmp_path):
   _fake_run(tmp_path, 'a0', 'dqn_meta', 'train', {'train': [10, 20], 'shifted': [1, 3]})
   _fake_run(tmp_path, 'a1', 'dqn_meta', 'train', {'train': [30, 40], 'shifted': [5, 7]})
   _fake_run(tmp_path, 'b0', 'ddpg', 'train', {'train': [0, 2], 'shifted': [0, 0]})
-  groups = aggregate.collect(tmp_path)
-  markdown, rows = aggregate.table(groups)
+  groups = methods.collect(tmp_path)
+  markdown, rows = tables.table(groups)
   meta = rows[('dqn_meta (trained on train)', 'train')]
   assert meta['return_mean'] == 25.0 and meta['episodes'] == 4 and meta['runs'] == 2
   assert meta['return_std'] == pytest.approx(11.1803, abs=1e-4)
@@ -37,7 +39,7 @@ def test_aggregate_matches_the_runs(tmp_path):
   assert '| shifted | 0.00 | ddpg (trained on train) | dqn_meta (trained on train) |' in markdown
   assert '25.0 +- 11.2' in markdown
   with pytest.raises(ValueError, match='no finished runs'):
-    aggregate.collect(tmp_path / 'empty')
+    methods.collect(tmp_path / 'empty')
   assert 'fell in a pit' not in markdown  # no run ended in a pit
 
 
@@ -46,7 +48,7 @@ def test_the_table_counts_falls_into_pits_where_some_episode_ended_in_one(tmp_pa
   gaps = tmp_path / 'a0' / 'eval_train.json'
   gaps.write_text(json.dumps(dict(json.loads(gaps.read_text()), fell_in_gap_mean=0.25)))
   _fake_run(tmp_path, 'b0', 'ddpg', 'train', {'train': [0, 2]})
-  header, rule, *rows = aggregate.table(aggregate.collect(tmp_path))[0].split('\n\n')[0].splitlines()
+  header, rule, *rows = tables.table(methods.collect(tmp_path))[0].split('\n\n')[0].splitlines()
   assert header.endswith('| upside down | fell in a pit |') and rule.count('---') == 11
   assert rows[1].startswith('| dqn_meta (trained on train) |') and rows[1].endswith('| 0.50 | 0.25 |')
   assert rows[0].endswith('| 0.50 | nan |')  # its evaluation predates the metric
@@ -58,7 +60,7 @@ def test_archive_copies_the_small_files_only(tmp_path):
   (tmp_path / 'sweep' / 'a0' / 'result.json').write_text('{}')
   # Written before run.json listed its evaluations, and still training.
   _fake_run(tmp_path / 'sweep', 'a1', 'dqn_meta', 'train', {})
-  aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
+  run_files.archive(tmp_path / 'sweep', tmp_path / 'docs')
   assert os.listdir(tmp_path / 'docs' / 'sweep') == ['a0']
   assert sorted(os.listdir(tmp_path / 'docs' / 'sweep' / 'a0')) == [
       'eval_train.json', 'result.json', 'run.json']
@@ -73,12 +75,12 @@ def test_unfinished_runs_are_left_out_of_the_tables_and_the_archive(tmp_path, ca
   for name in ('done', 'evaluating'):
     (tmp_path / 'sweep' / name / 'result.json').write_text('{}')
   (tmp_path / 'sweep' / 'done' / 'eval_shifted.json').write_text(json.dumps({'returns': [5.0]}))
-  groups = aggregate.collect(tmp_path / 'sweep')
+  groups = methods.collect(tmp_path / 'sweep')
   assert [r['run'] for r in groups[('ddpg (trained on train)', 'train')]] == [
       str(tmp_path / 'sweep' / 'done')]
   assert 'evaluating: left out of the tables, unfinished (no eval_shifted.json)' in (
       capsys.readouterr().err)
-  aggregate.archive(tmp_path / 'sweep', tmp_path / 'docs')
+  run_files.archive(tmp_path / 'sweep', tmp_path / 'docs')
   assert os.listdir(tmp_path / 'docs' / 'sweep') == ['done']
 
 
@@ -104,7 +106,7 @@ def test_aggregate_pools_sweeps_and_names_the_variants(tmp_path):
             dict(meta, residual={'enabled': True, 'scale': 0.25,
                                  'learner': {'actor_lr': 3e-4, 'hidden_sizes': [256, 256],
                                              'compile_update': True}}))
-  groups = aggregate.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more',
+  groups = methods.collect([tmp_path / d for d in ('frozen', 'tuned', 'cut', 'fast', 'more',
                                                      'corrected', 'smaller')])
   assert sorted(m for m, _ in groups) == [
       'dqn_meta (trained on train)',
@@ -138,29 +140,29 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
   _eval_csv(tmp_path / 'sweep' / 'm1', [(1000, 10), (2000, 20), (3000, 110)])
   _eval_csv(tmp_path / 'sweep' / 'd0', [(1000, 10), (2000, 300)])
   run = tmp_path / 'sweep' / 'm0'
-  assert aggregate.env_steps_to_reach(plot.read_curve(run), 100) == 2000
-  assert aggregate.env_steps_to_reach(plot.read_curve(run), 121) is None
-  assert aggregate.pretraining_env_steps(run) == 3500
-  assert aggregate.pretraining_env_steps(tmp_path / 'sweep' / 'd0') == 0
+  assert run_files.env_steps_to_reach(plot.read_curve(run), 100) == 2000
+  assert run_files.env_steps_to_reach(plot.read_curve(run), 121) is None
+  assert run_files.pretraining_env_steps(run) == 3500
+  assert run_files.pretraining_env_steps(tmp_path / 'sweep' / 'd0') == 0
   _fake_run(tmp_path / 'transfer', 'd1', 'ddpg', 'train', {'train': [1]},
             {'name': 'ddpg', 'warm_start': 'checkpoints/a.pt'})
-  assert aggregate.pretraining_env_steps(tmp_path / 'transfer' / 'd1') == 1000
-  assert [m for m, _ in aggregate.collect(tmp_path / 'transfer')] == [
+  assert run_files.pretraining_env_steps(tmp_path / 'transfer' / 'd1') == 1000
+  assert [m for m, _ in methods.collect(tmp_path / 'transfer')] == [
       'ddpg+transfer (trained on train)']
-  markdown = aggregate.steps_table(aggregate.collect(tmp_path / 'sweep'), [100, 115, 200])
+  markdown = tables.steps_table(methods.collect(tmp_path / 'sweep'), [100, 115, 200])
   assert '| ddpg (trained on train) | 1 | 0 | 2,000 (1/1) | 2,000 (1/1) | 2,000 (1/1) |' in markdown
   # m1 never reaches 115 (it ends at 3,000 env steps): it is not dropped
   # from the median, which is then only bounded from below.
   assert ('| dqn_meta[a,b] (trained on train) | 2 | 3,500 | 2,500 (2/2) | beyond 2,500 (1/2) '
           '| beyond 3,000 (0/2) |') in markdown
   (tmp_path / 'checkpoints' / 'b.json').unlink()
-  assert aggregate.pretraining_env_steps(run) is None
+  assert run_files.pretraining_env_steps(run) is None
 
 
 def test_a_best_final_return_below_zero_gives_returns_but_no_fractions_of_it(tmp_path):
   _fake_run(tmp_path, 'd0', 'ddpg', 'train', {'train': [-5]}, {'name': 'ddpg'})
   _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, -20)])
-  table = aggregate.adaptation_table(aggregate.collect(tmp_path), [50_000], [0.5])
+  table = tables.adaptation_table(methods.collect(tmp_path), [50_000], [0.5])
   assert table.startswith('Best final return: -20.0 (ddpg (trained on train)).')
   assert '| 50% of best (none: best <= 0) |' in table
   assert '| ddpg (trained on train) | 1 | 0 | 100.0 (1/1) | - |' in table
@@ -176,9 +178,9 @@ def test_counting_pretraining_moves_each_run_by_its_options_env_steps(tmp_path, 
   _fake_run(tmp_path / 'sweep', 'd0', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
   _eval_csv(tmp_path / 'sweep' / 'm0', [(50_000, 800), (100_000, 900)])
   _eval_csv(tmp_path / 'sweep' / 'd0', [(50_000, 100), (150_000, 850), (200_000, 1000)])
-  groups = aggregate.collect(tmp_path / 'sweep')
-  own = aggregate.adaptation_table(groups, [100_000, 200_000], [0.5])
-  total = aggregate.adaptation_table(groups, [100_000, 200_000], [0.5], count_pretraining=True)
+  groups = methods.collect(tmp_path / 'sweep')
+  own = tables.adaptation_table(groups, [100_000, 200_000], [0.5])
+  total = tables.adaptation_table(groups, [100_000, 200_000], [0.5], count_pretraining=True)
   # Its own steps: the meta-controller is ahead at 100k; counted with its
   # 100k of pre-training, it starts at 150k and ends at 200k, where DDPG is ahead.
   assert '| dqn_meta[a] (trained on train) | 1 | 100,000 | 900.0 (1/1) | not trained' in own
@@ -186,10 +188,10 @@ def test_counting_pretraining_moves_each_run_by_its_options_env_steps(tmp_path, 
           '900.0 (1/1) | 150,000 (1/1) |') in total
   assert '| ddpg (trained on train) | 1 | 0 | 475.0 (1/1) | 1000.0 (1/1) |' in total
   assert ('| dqn_meta[a] (trained on train) | 1 | 100,000 | 150,000 (1/1) |'
-          in aggregate.steps_table(groups, [500], count_pretraining=True))
+          in tables.steps_table(groups, [500], count_pretraining=True))
   (tmp_path / 'checkpoints' / 'a.json').unlink()
   with pytest.raises(ValueError, match="m0: its pre-training env steps are unknown"):
-    aggregate.steps_table(groups, [500], count_pretraining=True)
+    tables.steps_table(groups, [500], count_pretraining=True)
 
 
 def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
@@ -203,12 +205,12 @@ def test_flips_table_gives_shares_of_flips_beside_their_base_rates(tmp_path):
                    'switch_fraction_mean': 0.4, 'usage/run_mean': 0.75,
                    'usage/jump_mean': 0.25})
     path.write_text(json.dumps(record))
-  markdown = aggregate.flips_table(aggregate.collect([tmp_path / 'old', tmp_path / 'new']))
+  markdown = tables.flips_table(methods.collect([tmp_path / 'old', tmp_path / 'new']))
   assert markdown.splitlines()[2:] == [
       '| dqn_meta (trained on train) | train | 2.00 | 0.50 [0.20] | 0.25 [0.40] | '
       'run 0.75, jump 0.25 |']
-  assert aggregate.flips_table(aggregate.collect(tmp_path / 'old')) == ''
-  assert aggregate.block_time_table(aggregate.collect(tmp_path / 'old')) == ''
+  assert tables.flips_table(methods.collect(tmp_path / 'old')) == ''
+  assert tables.block_time_table(methods.collect(tmp_path / 'old')) == ''
 
 
 def test_a_library_other_than_the_reports_names_its_method(tmp_path):
@@ -231,7 +233,7 @@ def test_a_library_other_than_the_reports_names_its_method(tmp_path):
             {'name': 'ddpg', 'twin_critics': True})
   _fake_run(tmp_path / 'long', 's0', 'dqn_meta', 'train', {'train': [1, 2]},
             dict(meta, option_paths=list(ROUGH_600K_LIBRARY)))
-  groups = aggregate.collect([tmp_path / d for d in ('new', 'old', 'swapped', 'subset', 'fall',
+  groups = methods.collect([tmp_path / d for d in ('new', 'old', 'swapped', 'subset', 'fall',
                                                      'flip', 'td3', 'long')])
   assert sorted(m for m, _ in groups) == [
       'ddpg+td3 (trained on train)',
@@ -253,7 +255,7 @@ def test_speedup_table_gives_the_env_steps_to_another_methods_early_return(tmp_p
   _eval_csv(tmp_path / 'm1', [(50_000, 600), (100_000, 1000)])
   _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, 450), (200_000, 1000)])
   _eval_csv(tmp_path / 'd1', [(50_000, 100), (100_000, 200), (200_000, 300)])
-  lines = aggregate.speedup_table(aggregate.collect(tmp_path), 50_000).splitlines()[2:]
+  lines = tables.speedup_table(methods.collect(tmp_path), 50_000).splitlines()[2:]
   # The meta-controller has 500 at 50k; one DDPG run reaches it at 200k, one
   # never within its 200k: the median is beyond 200k, not the one run's 200k.
   assert lines == [
@@ -270,9 +272,9 @@ def test_adaptation_table_reads_returns_at_steps_and_fractions_of_the_best(tmp_p
   _eval_csv(tmp_path / 'm0', [(50_000, 400), (100_000, 800)])
   _eval_csv(tmp_path / 'm1', [(50_000, 600), (100_000, 1000)])
   _eval_csv(tmp_path / 'd0', [(50_000, 100), (100_000, 200), (200_000, 1000)])
-  assert aggregate.return_at(plot.read_curve(tmp_path / 'd0'), 150_000) == 600.0
-  assert aggregate.return_at(plot.read_curve(tmp_path / 'm0'), 200_000) is None
-  markdown = aggregate.adaptation_table(aggregate.collect(tmp_path), [20_000, 50_000, 200_000],
+  assert run_files.return_at(plot.read_curve(tmp_path / 'd0'), 150_000) == 600.0
+  assert run_files.return_at(plot.read_curve(tmp_path / 'm0'), 200_000) is None
+  markdown = tables.adaptation_table(methods.collect(tmp_path), [20_000, 50_000, 200_000],
                                         [0.5, 0.9])
   # Best final return: ddpg's 1000 (the meta-controller's runs end at 900).
   # m0 never reaches its 90% (900) within 100k env steps: the median of m1's
@@ -291,8 +293,8 @@ def test_ablation_table_compares_each_method_with_the_reference(tmp_path):
     path = tmp_path / 'sweep' / name / 'eval_train.json'
     path.write_text(json.dumps(dict(json.loads(path.read_text()), flips_mean=len(name))))
   _fake_run(tmp_path / 'sweep', 'x0', 'ddpg', 'random', {'train': [0, 0]})  # other layout
-  groups = aggregate.collect(tmp_path / 'sweep')
-  markdown = aggregate.ablation_table(groups, 'dqn_meta (trained on train)',
+  groups = methods.collect(tmp_path / 'sweep')
+  markdown = tables.ablation_table(groups, 'dqn_meta (trained on train)',
                                       baseline='ddpg (trained on train)')
   rows = markdown.splitlines()[2:]
   assert rows == [
@@ -301,9 +303,9 @@ def test_ablation_table_compares_each_method_with_the_reference(tmp_path):
       '| dqn_meta (trained on train) | 2 | 25.0 +- 11.2 | 0.50x | 25.0 +- 11.2 | 2.00 | 0.50 '
       '| 1.0 | reference |  |']
   with pytest.raises(ValueError, match="ablation reference 'nope'"):
-    aggregate.ablation_table(groups, 'nope')
+    tables.ablation_table(groups, 'nope')
   with pytest.raises(ValueError, match="baseline 'nope'"):
-    aggregate.ablation_table(groups, 'dqn_meta (trained on train)', baseline='nope')
+    tables.ablation_table(groups, 'dqn_meta (trained on train)', baseline='nope')
 
 
 def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_path):
@@ -315,15 +317,15 @@ def test_terrain_runs_fill_the_same_tables_under_the_courses_metric_names(tmp_pa
        'stuck_mean': 0.25, 'upside_down_mean': 0.5, 'flips_mean': 2.0,
        'flips_near_feature_mean': 1.0, 'near_feature_fraction_mean': 0.3,
        'time_before_feature_mean': 3.0, 'time_on_feature_mean': 1.0}))
-  groups = aggregate.collect(tmp_path)
-  markdown, rows = aggregate.table(groups)
+  groups = methods.collect(tmp_path)
+  markdown, rows = tables.table(groups)
   row = rows[('ddpg (trained on train)', 'train')]
   assert row['blocks_cleared_mean'] == 4.0 and row['stuck_on_block_mean'] == 0.25
   assert '| 10.0 | 4.0 | 0.25 | 0.50 |' in markdown
   assert '| ddpg (trained on train) | train | 2.00 | 0.50 [0.30] | - | - |' in (
-      aggregate.flips_table(groups))
+      tables.flips_table(groups))
   # 4 s before and on features for 4 features cleared.
-  assert aggregate.block_time_table(groups).splitlines()[2:] == [
+  assert tables.block_time_table(groups).splitlines()[2:] == [
       '| ddpg (trained on train) | train | 1 | 3.0 | 1.0 | 4.0 | 1.00 |']
 
 
@@ -332,8 +334,8 @@ def test_summary_table_compares_each_method_with_the_baseline_of_its_layout(tmp_
   _fake_run(tmp_path, 'r0', 'ddpg', 'random', {'train': [10, 10]})
   _fake_run(tmp_path, 'm0', 'dqn_meta', 'random', {'train': [20, 20], 'train@1': [5, 5]})
   _fake_run(tmp_path, 'm1', 'dqn_meta', 'train', {'train': [25, 25], 'shifted': [30, 30]})
-  groups = aggregate.collect(tmp_path)
-  rows = aggregate.summary_table(
+  groups = methods.collect(tmp_path)
+  rows = tables.summary_table(
       groups, ['ddpg (trained on train)', 'ddpg (trained on random)']).splitlines()
   assert len(rows[0].split('|')) == len(rows[1].split('|'))
   assert rows[2:] == [
@@ -345,9 +347,9 @@ def test_summary_table_compares_each_method_with_the_baseline_of_its_layout(tmp_
       'ddpg (trained on random) | 2.00x |  | 1.00 [1.00, 1.00] |  |  | 0.50 |',
       '| dqn_meta (trained on train) | 1 | 25.0 +- 0.0 | 30.0 +- 0.0 |  |  | 25.0 [25.0, 25.0] | '
       'ddpg (trained on train) | 0.50x | 1.50x | 0.00 [0.00, 0.00] |  |  | 0.50 |']
-  assert 'none' in aggregate.summary_table(groups, ['ddpg (trained on train)'])
+  assert 'none' in tables.summary_table(groups, ['ddpg (trained on train)'])
   with pytest.raises(ValueError, match="summary baseline 'nope'"):
-    aggregate.summary_table(groups, ['nope'])
+    tables.summary_table(groups, ['nope'])
 
 
 def test_summary_table_gives_flips_with_an_interval_and_against_the_baseline(tmp_path):
@@ -356,7 +358,7 @@ def test_summary_table_gives_flips_with_an_interval_and_against_the_baseline(tmp
     _fake_run(tmp_path, name, agent, 'train', {'train': [1, 1]})
     path = tmp_path / name / 'eval_train.json'
     path.write_text(json.dumps(dict(json.loads(path.read_text()), flips_mean=flips)))
-  rows = aggregate.summary_table(aggregate.collect(tmp_path), ['ddpg (trained on train)'])
+  rows = tables.summary_table(methods.collect(tmp_path), ['ddpg (trained on train)'])
   baseline_row, meta_row = rows.splitlines()[2:]
   assert baseline_row.endswith('| 0.30 [0.20, 0.40] |  | 0.50 |')
   # Of the 4 (baseline, meta) pairs, the meta run flips less in 3: 0.1 < 0.2, 0.4 and 0.3 < 0.4.
@@ -366,12 +368,12 @@ def test_summary_table_gives_flips_with_an_interval_and_against_the_baseline(tmp
 def test_median_bounds_place_unreached_runs_between_their_last_step_and_infinity():
   last = [200_000] * 3
   # Every run that matters for the median reached it: the bounds meet.
-  assert aggregate.median_bounds([150_000, None, 140_000], last) == (150_000, 150_000)
-  assert aggregate.median_bounds([100_000, 200_000], last[:2]) == (150_000, 150_000)
+  assert tables.median_bounds([150_000, None, 140_000], last) == (150_000, 150_000)
+  assert tables.median_bounds([100_000, 200_000], last[:2]) == (150_000, 150_000)
   # One of two middle runs never reached it: only a low bound.
-  assert aggregate.median_bounds([60_000, None], last[:2]) == (130_000, float('inf'))
+  assert tables.median_bounds([60_000, None], last[:2]) == (130_000, float('inf'))
   # A run that stopped unreached at 60k may yet have taken less than the others.
-  assert aggregate.median_bounds([100_000, 150_000, None], [200_000, 200_000, 60_000]) == (
+  assert tables.median_bounds([100_000, 150_000, None], [200_000, 200_000, 60_000]) == (
       100_000, 150_000)
 
 
@@ -387,7 +389,7 @@ def test_targets_table_counts_unreached_runs_and_shares_of_the_train_return(tmp_
     for i, rows in enumerate(scratch_rows):
       _fake_run(sweep, f'd{i}', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
       _eval_csv(sweep / f'd{i}', rows)
-  lines = aggregate.targets_table([tmp_path / 'hurdles', tmp_path / 'gaps'],
+  lines = tables.targets_table([tmp_path / 'hurdles', tmp_path / 'gaps'],
                                   'ddpg (trained on train)', 50_000).splitlines()
   assert len(lines) == 4
   # Hurdles: 500 at 50k; the from-scratch runs reach it at 100k, 150k and
@@ -397,7 +399,7 @@ def test_targets_table_counts_unreached_runs_and_shares_of_the_train_return(tmp_
   assert lines[3] == ('| gaps | dqn_meta (trained on train) | 1 | 500.0 (1/1) | 100,000 (1/1) | '
                       '2.0x | no | 100.0 | 95.0 (95%) | 80.0 (80%) | 95.0 (95%) | no |')
   with pytest.raises(ValueError, match="no finished runs of 'td3'"):
-    aggregate.targets_table([tmp_path / 'gaps'], 'td3', 50_000)
+    tables.targets_table([tmp_path / 'gaps'], 'td3', 50_000)
 
 
 def test_targets_table_says_beyond_or_between_when_runs_never_reach_the_return(tmp_path):
@@ -412,7 +414,7 @@ def test_targets_table_says_beyond_or_between_when_runs_never_reach_the_return(t
     for i, rows in enumerate(runs):
       _fake_run(sweep, f'd{i}', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
       _eval_csv(sweep / f'd{i}', rows)
-  rows = aggregate.targets_table([tmp_path / n for n in sweeps], 'ddpg (trained on train)',
+  rows = tables.targets_table([tmp_path / n for n in sweeps], 'ddpg (trained on train)',
                                  50_000).splitlines()[2:]
   # 100k and more than 120k: beyond 110k, 2.2x so far, under 3x or not.
   assert '| beyond 110,000 (1/2) | > 2.2x | not yet known | 0.0 | - | - | - | - |' in rows[0]
@@ -427,6 +429,6 @@ def test_targets_table_names_the_methods_it_leaves_out(tmp_path, capsys):
   _eval_csv(tmp_path / 'm0', [(60_000, 500)])
   _fake_run(tmp_path, 'd0', 'ddpg', 'train', {'train': [1]}, {'name': 'ddpg'})
   _eval_csv(tmp_path / 'd0', [(50_000, 0)])
-  assert len(aggregate.targets_table([tmp_path], 'ddpg (trained on train)',
+  assert len(tables.targets_table([tmp_path], 'ddpg (trained on train)',
                                      50_000).splitlines()) == 2
   assert 'dqn_meta (trained on train) left out of the targets' in capsys.readouterr().err
