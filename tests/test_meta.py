@@ -14,6 +14,7 @@ import torch
 import hier_composer
 from hier_composer.agents import checkpoint
 from hier_composer.agents import meta_config as dqn_meta
+from hier_composer.agents import options
 from hier_composer.agents.core import Transition
 from hier_composer.agents.dqn import DQN
 from hier_composer.agents.options import Option
@@ -65,9 +66,9 @@ def test_train_dqn_meta_works_with_no_flags_but_size(tmp_path, extra):
 def test_dqn_learns_to_pick_the_running_option_on_flat_ground():
   def meta_env(seed):
     env = hier_composer.load('run', random_state=seed, time_limit=10.0)  # 20 meta steps
-    options = [Option(os.path.basename(p), p, env.observation_spec(), env.action_spec())
+    library = [Option(os.path.basename(p), p, env.observation_spec(), env.action_spec())
                for p in REPORT[:2]]                                       # run, jump_high
-    return OptionEnvironment(env, options, steps_per_option=10)
+    return OptionEnvironment(env, library, steps_per_option=10)
 
   config = experiment_config.get_config('run', 'dqn_meta').agent
   config.update(hidden_sizes=(64, 64), learning_starts=200, epsilon_decay_steps=800,
@@ -231,3 +232,47 @@ def test_steps_are_env_steps_when_k_does_not_divide_n(tmp_path):
   assert summary['steps'] == 200 and summary['meta_steps'] == sum(meta_steps)
   with open(tmp_path / 'k3' / run_folder.EVAL_CSV) as f:
     assert [int(r['step']) for r in csv.DictReader(f)] == [200]
+
+
+def test_the_uniform_meta_policy_draws_every_option_and_never_moves_the_dqn(tmp_path):
+  config = _finetune_config(600)
+  config.agent.meta_policy = 'uniform'
+  config.agent.option_paths = dqn_meta.ROUGH_600K_LIBRARY
+  env = factory.make_environment(config, seed=0, explore=True)
+  agent = factory.make_agent(config, env, seed=0)
+  before = {k: v.clone() for k, v in agent.q.state_dict().items()}
+  counts = np.zeros(3, dtype=int)
+  timestep = env.reset()
+  for _ in range(300):
+    action = agent.select_action(timestep.observation, explore=True)
+    counts[action] += 1
+    next_timestep = env.step(action)
+    agent.observe(options.transition(env, timestep, action, next_timestep)[0])
+    agent.update()
+    timestep = env.reset() if next_timestep.last() else next_timestep
+  # Uniform over 3 options: each drawn about 100 times of 300 (binomial sd ~8).
+  assert counts.min() >= 70 and counts.max() <= 130, counts
+  for key, value in agent.q.state_dict().items():
+    torch.testing.assert_close(value, before[key])            # the DQN never learned
+  assert sum(learner.updates for learner in agent.learners.values()) > 0   # the options did
+  # Evaluation draws come from their own stream, seeded per evaluation.
+  draws = lambda: [int(agent.select_action(timestep.observation, explore=False))
+                   for _ in range(20)]
+  agent.seed_evaluation(7)
+  first = draws()
+  agent.seed_evaluation(7)
+  assert draws() == first and len(set(first)) == 3
+
+
+@pytest.mark.parametrize('library', [(dqn_meta.ROUGH_600K_LIBRARY[0],),
+                                     (dqn_meta.ROUGH_600K_LIBRARY[0],) * 3])
+def test_a_one_option_library_and_repeated_copies_train(tmp_path, library):
+  config = _finetune_config(300)
+  config.agent.option_paths = library
+  summary = loop.run_experiment(config, tmp_path / 'run')
+  names = ['run_rough_600k', 'run_rough_600k_2', 'run_rough_600k_3'][:len(library)]
+  assert sorted(k[len('usage/'):-len('_mean')] for k in summary
+                if k.startswith('usage/') and k.endswith('_mean')) == sorted(names)
+  saved = checkpoint.load(tmp_path / 'run' / 'checkpoint.pt')['state']['options']
+  assert sorted(saved) == sorted(names)
+  assert sum(s['steps'] for s in saved.values()) == 300   # every env step to its copy
