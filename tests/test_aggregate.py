@@ -432,3 +432,21 @@ def test_targets_table_names_the_methods_it_leaves_out(tmp_path, capsys):
   assert len(tables.targets_table([tmp_path], 'ddpg (trained on train)',
                                      50_000).splitlines()) == 2
   assert 'dqn_meta (trained on train) left out of the targets' in capsys.readouterr().err
+
+
+def test_a_method_is_described_by_data_and_named_from_it(tmp_path):
+  _fake_run(tmp_path / 's', 'a', 'dqn_meta', 'train', {'train': [1.0, 2.0]},
+            agent_config={'option_paths': list(ROUGH_600K_LIBRARY), 'meta_policy': 'uniform',
+                          'finetune': {'enabled': True}})
+  _fake_run(tmp_path / 's', 'b', 'dqn_meta', 'train', {'train': [1.0, 2.0]},
+            agent_config={'option_paths': [ROUGH_600K_LIBRARY[0]] * 2})
+  found = {m for m, _ in methods.collect(tmp_path / 's')}
+  (uniform,) = [m for m in found if 'uniform' in m.variant]
+  (copies,) = [m for m in found if m is not uniform]
+  assert (uniform.agent, uniform.library, uniform.variant, uniform.layout) == (
+      'dqn_meta', 'rough_600k', '+finetune+uniform', 'train')
+  assert uniform == 'dqn_meta[rough_600k]+finetune+uniform (trained on train)'
+  assert copies == 'dqn_meta[run_rough_600k,run_rough_600k] (trained on train)'
+  assert methods.find([uniform, copies], str(copies), 'reference') is copies
+  with pytest.raises(ValueError, match=r"reference 'x': no such method evaluated on train"):
+    methods.find([uniform], 'x', 'reference')

@@ -117,6 +117,8 @@ def method_name(run_dir, spec):
     variant += '+finetune' + _variant_settings(agent, 'finetune')
   if agent.get('residual', {}).get('enabled'):
     variant += '+residual' + _variant_settings(agent, 'residual')
+  if agent.get('meta_policy') == 'uniform':
+    variant += '+uniform'
   if agent.get('interrupt_every'):
     variant += f"+interrupt{agent['interrupt_every']}"
   if agent.get('twin_critics'):
