@@ -62,6 +62,15 @@ def test_the_wheel_installs_only_hier_composer_and_the_default_library(installed
   shipped = {n[len('hier_composer/'):] for n in names if n.startswith('hier_composer/checkpoints/')}
   assert shipped == set(paths.PACKAGED_CHECKPOINTS)
   assert 'hier_composer/py.typed' in names
+  # Every package of the checkout is in the wheel (pyproject.toml lists them).
+  for folder, installed_as in (('hier_composer', 'hier_composer'),
+                               ('agents', 'hier_composer/agents'),
+                               ('launch', 'hier_composer/launch')):
+    for here, _, files in os.walk(os.path.join(ROOT, folder)):
+      if '__init__.py' in files:
+        inside = os.path.relpath(here, os.path.join(ROOT, folder)).replace(os.sep, '/')
+        package = installed_as if inside == '.' else f'{installed_as}/{inside}'
+        assert f'{package}/__init__.py' in names, package
 
 
 def test_the_console_command_runs_the_main_job_outside_the_checkout(installed, tmp_path):
