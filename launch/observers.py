@@ -111,7 +111,8 @@ class ProgressLog(Observer):
       seconds = int((self._total - step) / max(rate, 1e-9))
       eta = f'ETA {seconds // 3600}h{seconds // 60 % 60:02d}m' if seconds >= 3600 else \
           f'ETA {seconds // 60}m{seconds % 60:02d}s'
-    logging.info('step %d/%d | %.0f env steps/s | last eval %s | %s', step, self._total, rate,
+    logging.info('step %d/%d | %.0f env steps/s over the last %d | last eval %s | %s', step,
+                 self._total, rate, step - first,
                  'none yet' if last_eval is None else f'{last_eval:.1f}', eta)
     while self._next <= step:
       self._next += self._every
