@@ -172,6 +172,11 @@ class OptionEnvironment(dm_env.Environment):
     self.low_level_steps = 0
     self._usage = np.zeros(len(self._options), dtype=np.int64)
     self._previous: int | None = None
+    # Where options run, on a terrain course (its task's feature_kind_at).
+    task = getattr(environment, 'task', None)
+    self._kind_at = getattr(task, 'feature_kind_at', None)
+    self._segment_kinds: tuple[str, ...] = getattr(task, 'SEGMENT_KINDS', ()) if self._kind_at else ()
+    self._usage_at = np.zeros((len(self._segment_kinds), len(self._options)), dtype=np.int64)
     self._meta_steps = self._switches = self._flips_at_switch = 0
 
   @property
@@ -221,6 +226,7 @@ class OptionEnvironment(dm_env.Environment):
     self._active, self._elapsed = None, 0
     self.last_transitions = ()
     self._usage = np.zeros(len(self._options), dtype=np.int64)
+    self._usage_at = np.zeros((len(self._segment_kinds), len(self._options)), dtype=np.int64)
     self._previous = None
     self._meta_steps = self._switches = self._flips_at_switch = 0
     return dm_env.restart(self._observation())
@@ -234,6 +240,11 @@ class OptionEnvironment(dm_env.Environment):
       metrics[f'usage/{option.name}'] = steps / total
     metrics['switch_fraction'] = self._switches / max(self._meta_steps, 1)
     metrics['flips_at_switch'] = self._flips_at_switch
+    # On a terrain course: each option's env steps at each kind of feature
+    # (`steps_at/<kind>/<option>`; every pair, 0 where it never ran there).
+    for kind, counts in zip(self._segment_kinds, self._usage_at):
+      for option, steps in zip(self._options, counts):
+        metrics[f'steps_at/{kind}/{option.name}'] = int(steps)
     return metrics
 
   def step(self, action: int | np.integer) -> dm_env.TimeStep:
@@ -255,6 +266,9 @@ class OptionEnvironment(dm_env.Environment):
     transitions = []
     total, scale, discount = 0.0, 1.0, 1.0
     for _ in range(steps):
+      if self._kind_at is not None:
+        kind = self._segment_kinds.index(self._kind_at(self._env.physics))
+        self._usage_at[kind, action] += 1
       previous = self._timestep
       low_level_action = option.act(previous.observation, explore=self._explore)
       self._timestep = self._env.step(low_level_action)

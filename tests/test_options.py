@@ -1,6 +1,7 @@
 """The option layer: checkpoints as discrete meta actions."""
 
 import functools
+import os
 import re
 import tempfile
 import unittest
@@ -20,6 +21,9 @@ from hier_composer.launch import loop
 from hier_composer.launch import rollouts
 from tests.conftest import tiny_config
 from tests.toy_envs import Chain
+
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _options(run_dir, env, count=2):
@@ -178,3 +182,42 @@ def test_episode_metrics_report_option_usage_switches_and_flips_at_switches(tiny
   assert 'blocks_cleared' in metrics   # the task's own metrics come along
   meta.reset()
   assert rollouts.episode_metrics(meta)['switch_fraction'] == 0.0
+
+
+def _runners(env):
+  # Shipped skills that move along the course (a tiny run's policy would not).
+  return [Option(f'o{i}', os.path.join(ROOT, 'checkpoints', 'rough', f'{name}.pt'),
+                 env.observation_spec(), env.action_spec())
+          for i, name in enumerate(('run_rough_600k', 'jump_far_rough'))]
+
+
+def test_on_a_terrain_course_each_options_steps_are_counted_by_feature_kind():
+  env = hier_composer.load('mixed', random_state=0, time_limit=10.0)   # 200 env steps
+  meta = OptionEnvironment(env, _runners(env), steps_per_option=10)
+  twin = hier_composer.load('mixed', random_state=0, time_limit=10.0)
+  twin_options = _runners(twin)
+  meta.reset()
+  timestep = twin.reset()
+  expected = {}
+  for meta_step in range(20):
+    option = meta_step % 2
+    meta.step(option)
+    for _ in range(10):   # the same steps by hand: the kind before each step
+      kind = twin.task.feature_kind_at(twin.physics)
+      expected[(kind, option)] = expected.get((kind, option), 0) + 1
+      timestep = twin.step(twin_options[option].act(timestep.observation))
+  metrics = meta.episode_metrics()
+  counted = {k: v for k, v in metrics.items() if k.startswith('steps_at/')}
+  assert len(counted) == len(env.task.SEGMENT_KINDS) * 2
+  for (kind, option), steps in expected.items():
+    assert counted[f'steps_at/{kind}/o{option}'] == steps, (kind, option)
+  assert sum(counted.values()) == meta.low_level_steps == 200
+  assert len({kind for kind, _ in expected}) >= 2   # the course changes under it
+
+
+def test_off_terrain_courses_there_is_no_count_by_feature_kind(tiny_ddpg_run):
+  env = hier_composer.load('obstacles', random_state=0, time_limit=1.0)
+  meta = OptionEnvironment(env, _options(tiny_ddpg_run, env), steps_per_option=10)
+  meta.reset()
+  meta.step(0)
+  assert not [k for k in meta.episode_metrics() if k.startswith('steps_at/')]

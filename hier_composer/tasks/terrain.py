@@ -106,6 +106,20 @@ class TerrainCourse(ObstacleCourse):
   def get_discount(self, physics):
     return 0.0 if self._pit_ended else super().get_discount(physics)
 
+  # The kinds `feature_kind_at` names: a feature's, or none past the last.
+  SEGMENT_KINDS = KINDS + ('none',)
+
+  def feature_kind_at(self, physics):
+    """The kind of the feature the torso is over, else of the next one
+    ahead ('none' past the last): where on a mixed course an option runs."""
+    x = self.torso_com_x(physics)
+    features = self._arena.features
+    over = features.covering(x)
+    if over:
+      return self._arena.feature_kind(over[0])
+    ahead = features.starting_at_or_before(x)
+    return self._arena.feature_kind(ahead) if ahead < features.num_blocks else 'none'
+
   def episode_metrics(self, physics):
     """The course's metrics under the terrain's names, and fell_in_gap."""
     metrics = super().episode_metrics(physics)
