@@ -1,6 +1,7 @@
 """The option layer: checkpoints as discrete meta actions."""
 
 import functools
+import json
 import os
 import re
 import tempfile
@@ -13,17 +14,41 @@ import pytest
 
 import hier_composer
 from hier_composer.agents import checkpoint
+from hier_composer.agents import ddpg_config
 from hier_composer.agents import dqn_config
+from hier_composer.agents.ddpg import DDPG
 from hier_composer.agents.dqn import DQN
+from hier_composer.agents.observations import describe_environment
 from hier_composer.agents.options import Option
 from hier_composer.agents.options import OptionEnvironment
-from hier_composer.launch import loop
-from hier_composer.launch import rollouts
-from tests.conftest import tiny_config
+from tests import toy_envs
 from tests.toy_envs import Chain
 
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _ddpg_checkpoint(folder, task='run', steps=100):
+  """A small DDPG agent trained `steps` env steps on `task`, saved as a
+  run's checkpoint: the agents and the checkpoint module only."""
+  env = hier_composer.load(task, random_state=0, time_limit=5.0)
+  config = ddpg_config.get_config()
+  config.update(hidden_sizes=(32, 32), batch_size=32, random_steps=50, learning_starts=50)
+  agent = DDPG(env.observation_spec(), env.action_spec(), config, seed=0)
+  toy_envs.train(env, agent, steps)
+  path = os.path.join(folder, 'checkpoint.pt')
+  checkpoint.save(path, checkpoint.run_payload(
+      'ddpg', json.dumps({'agent': config.to_dict(), 'task': {'name': task}}),
+      describe_environment(env), agent.state_dict(include_replay=False), {'step': steps}))
+  return path
+
+
+@pytest.fixture(scope='module')
+def tiny_ddpg_run(tmp_path_factory):
+  """A folder holding a small DDPG agent's checkpoint.pt (on `run`)."""
+  folder = tmp_path_factory.mktemp('option_policy')
+  _ddpg_checkpoint(folder)
+  return folder
 
 
 def _options(run_dir, env, count=2):
@@ -94,13 +119,12 @@ def test_option_discount_weights_later_rewards(tiny_ddpg_run):
 
 
 def test_incompatible_and_missing_checkpoints_fail_at_construction(tmp_path, tiny_ddpg_run):
-  course_run = tmp_path / 'course'
-  loop.run_experiment(tiny_config('obstacles', steps=100), course_run)
+  course = _ddpg_checkpoint(tmp_path, task='obstacles', steps=60)
   flat = hier_composer.load('run', random_state=0)
   with pytest.raises(checkpoint.CheckpointError,
                      match="reads observation 'obstacle_distance' of shape \\[1\\]; the "
                            'environment offers nothing'):
-    Option('course', course_run / 'checkpoint.pt', flat.observation_spec(), flat.action_spec())
+    Option('course', course, flat.observation_spec(), flat.action_spec())
   with pytest.raises(checkpoint.CheckpointError, match='missing.pt: no such file'):
     Option('x', tmp_path / 'missing.pt', flat.observation_spec(), flat.action_spec())
   dqn_run = tmp_path / 'dqn'
@@ -125,7 +149,7 @@ def test_option_inference_does_not_track_gradients(tiny_ddpg_run):
 def _tiny_policy_dir():
   """pytest fixtures do not reach unittest classes: one tiny run, made once."""
   workdir = tempfile.mkdtemp(prefix='hier_composer_option_')
-  loop.run_experiment(tiny_config(steps=100), workdir)
+  _ddpg_checkpoint(workdir)
   return workdir
 
 
@@ -174,14 +198,14 @@ def test_episode_metrics_report_option_usage_switches_and_flips_at_switches(tiny
   meta.reset()
   for action in (0, 0, 1, 1, 1):
     meta.step(action)
-  metrics = rollouts.episode_metrics(meta)
+  metrics = meta.episode_metrics()
   assert metrics['usage/o0'] == pytest.approx(0.4)
   assert metrics['usage/o1'] == pytest.approx(0.6)
   assert metrics['switch_fraction'] == pytest.approx(1 / 5)
   assert metrics['flips'] == 2 and metrics['flips_at_switch'] == 1
   assert 'blocks_cleared' in metrics   # the task's own metrics come along
   meta.reset()
-  assert rollouts.episode_metrics(meta)['switch_fraction'] == 0.0
+  assert meta.episode_metrics()['switch_fraction'] == 0.0
 
 
 def _runners(env):
