@@ -74,7 +74,7 @@ def get_config():
       critic_warmup=5_000,
       explore=True,               # the option's own exploration (parameter noise)
       updates_per_step=1,         # an option learner's updates per env step it ran
-      compile_update=False,       # each learner's update compiled (launch/configs/ddpg.py)
+      compile_update=False,       # each learner's update compiled (agents/ddpg_config.py)
   ))
   # A residual learner instead (agents/residual.py): one DDPG learner adds a
   # correction of at most `scale` half action ranges to whichever option
