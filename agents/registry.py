@@ -46,10 +46,6 @@ class AgentKind:
   def transition(self) -> Callable[..., Any]:
     return _load(self.step)
 
-  @property
-  def extra_result_keys(self) -> tuple[str, ...]:
-    return self.extra_columns
-
 
 AGENTS = {
     'ddpg': AgentKind(ddpg_config, 'hier_composer.agents.ddpg:DDPG'),

@@ -14,7 +14,6 @@ from hier_composer.agents.options import OptionEnvironment
 from hier_composer.launch.configs import tasks
 
 
-resolve_path = paths.resolve_path
 
 
 def observation_keys(config):
@@ -25,7 +24,7 @@ def observation_keys(config):
 def make_options(agent_config, env):
   """The meta-controller's options, in `option_paths` order, each loaded
   from its checkpoint."""
-  return [Option(name, resolve_path(path), env.observation_spec(), env.action_spec())
+  return [Option(name, paths.resolve_path(path), env.observation_spec(), env.action_spec())
           for name, path in zip(option_names(agent_config.option_paths),
                                 agent_config.option_paths)]
 
@@ -53,7 +52,7 @@ def make_environment(config, seed, explore=False, from_start_states=False):
   the back)."""
   settings = tasks.load_kwargs(config.task)
   if settings.get('start_states'):
-    settings['start_states'] = resolve_path(settings['start_states'])
+    settings['start_states'] = paths.resolve_path(settings['start_states'])
   if not (explore or from_start_states):
     settings['start_state_probability'] = 0.0
   env = hier_composer.load(config.task.name, random_state=seed, **settings)
@@ -86,7 +85,7 @@ def warm_start(agent, config, env_description):
   the environment `env_description` describes (the observation entries the
   agent reads, the action): on a task that offers more entries, name the
   checkpoint's in `config.agent.observation_keys`."""
-  path = resolve_path(config.agent.warm_start)
+  path = paths.resolve_path(config.agent.warm_start)
   payload = checkpoint.load(path, agent=config.agent.name)
   try:
     checkpoint.check_env(path, payload['env'], env_description)

@@ -145,13 +145,18 @@ class Run:
     self.progress = progress
 
 
+def eval_seed(config):
+  """The evaluation environment's seed: the run's seed plus its offset."""
+  return int(config.seed) + config.eval_seed_offset
+
+
 def _build(config, workdir):
   """Seeds everything from config.seed (one block) and builds the run."""
   seed = int(config.seed)
   torch.set_float32_matmul_precision(config.matmul_precision)
   torch.manual_seed(seed)
   env = factory.make_environment(config, seed, explore=True)
-  eval_env = factory.make_environment(config, seed + config.eval_seed_offset)
+  eval_env = factory.make_environment(config, eval_seed(config))
   agent = factory.make_agent(config, env, seed, also_acting_in=(eval_env,))
   return Run(config, workdir, env, eval_env, agent,
              describe_environment(env, factory.observation_keys(config)))
@@ -170,8 +175,7 @@ def _observers(run):
   if tensorboard is not None:
     observers.append(tensorboard)
   return observers + [
-      observers_lib.Evaluation(config.eval_every, config.eval_episodes,
-                               int(config.seed) + config.eval_seed_offset),
+      observers_lib.Evaluation(config.eval_every, config.eval_episodes, eval_seed(config)),
       observers_lib.Checkpoints(config.checkpoint_every),
       observers_lib.ResultFile(path(run_folder.RESULT))]
 
@@ -220,6 +224,7 @@ def _train(run):
   """The loop: act, step, observe, update; count env steps; call the
   observers."""
   env, agent, progress, observers = run.env, run.agent, run.progress, run.observers
+  transition_of = run.kind.transition   # imported once, not on every step
   total = run.config.total_steps
   start_time = time.time() - progress['wall_time']
   for observer in observers:
@@ -231,7 +236,7 @@ def _train(run):
     while not timestep.last():
       action = agent.select_action(timestep.observation, explore=True)
       next_timestep = env.step(action)
-      transition, env_steps = run.kind.transition(env, timestep, action, next_timestep)
+      transition, env_steps = transition_of(env, timestep, action, next_timestep)
       agent.observe(transition)
       agent.update()
       timestep = next_timestep

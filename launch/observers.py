@@ -90,10 +90,7 @@ class ProgressLog(Observer):
 
   def on_start(self, run):
     self._window = (time.time(), run.progress['step'])
-    if run.progress['step'] == 0:
-      self._next = self._every
-    else:
-      self._next = (run.progress['step'] // self._every + 1) * self._every
+    self._next = (run.progress['step'] // self._every + 1) * self._every
 
   def on_step(self, run):
     step = run.progress['step']
@@ -237,7 +234,7 @@ class ResultFile(Observer):
     summary = dict(rollouts.summarize(result), steps=progress['step'],
                    train_episodes=progress['episode'], wall_time=progress['wall_time'],
                    returns=result['returns'])
-    for key in run.kind.extra_result_keys:
+    for key in run.kind.extra_columns:
       summary[key] = progress[key]
     run_folder.write_json(self._path, summary)
     run.summary = summary

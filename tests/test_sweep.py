@@ -13,7 +13,6 @@ import time
 import pytest
 
 from hier_composer import paths
-from hier_composer.launch import factory
 from hier_composer.launch import run_folder
 from hier_composer.launch import sweep
 from hier_composer.launch.configs import experiment as experiment_config
@@ -151,10 +150,10 @@ def test_rerun_command_runs_that_run_alone():
 def test_adaptation_sweeps_give_each_arm_its_agent_and_overrides(terrain, monkeypatch):
   spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', f'adapt_{terrain}.py'))
   transfer = sweep.expand(spec)[ADAPTATION_ARMS.index('td3_transfer') * 5][1]
-  if not os.path.exists(factory.resolve_path(COURSE_BASELINE)):  # not exported yet
+  if not os.path.exists(paths.resolve_path(COURSE_BASELINE)):  # not exported yet
     with pytest.raises(ValueError, match=f'config.agent.warm_start={COURSE_BASELINE}: no such'):
       sweep.build_config(spec, transfer)
-    monkeypatch.setattr(factory, 'resolve_path', lambda path: os.path.join(
+    monkeypatch.setattr(paths, 'resolve_path', lambda path: os.path.join(
         ROOT, 'checkpoints', 'rough', 'run_rough.pt') if path == COURSE_BASELINE else path)
   configs = {name: sweep.build_config(spec, a) for name, a in sweep.expand(spec)}
   # Hurdles: plain DDPG's runs (made before TD3's arms), and the frozen
