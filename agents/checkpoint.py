@@ -122,13 +122,15 @@ def saved_config(payload: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def warm_start(learner: Any, payload: Mapping[str, Any], what: str,
-               noise_from_checkpoint: bool = False) -> None:
+               noise_from_checkpoint: bool = False, new_entries: bool = False) -> None:
   """A checkpoint's networks (actor, critics, targets) into a fresh DDPG
   `learner`, whose parameter noise then explores around the loaded actor:
   at its own initial scale, or (`noise_from_checkpoint`, where the
-  checkpoint saved one) at the checkpoint's adapted scale. `what` names the
-  source in errors."""
-  learner.load_networks(payload['state'], what)
+  checkpoint saved one) at the checkpoint's adapted scale. `new_entries`:
+  the learner reads observation entries the checkpoint did not, which start
+  with zero weights (DDPG.load_networks). `what` names the source in errors."""
+  learner.load_networks(payload['state'], what,
+                        payload['env']['observation'] if new_entries else None)
   if learner.param_noise is None:
     return
   if noise_from_checkpoint:

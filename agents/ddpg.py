@@ -245,11 +245,19 @@ class DDPG:
     if 'replay' in state:
       self.replay.load_state_dict(state['replay'])
 
-  def load_networks(self, state, source):
+  def load_networks(self, state, source, observation=None):
     """Starts from the networks of a DDPG `state` (a checkpoint's, whose
     path `source` names in errors): actor, critic(s) and their targets;
     optimizers, replay and counters stay fresh. A missing network or one of
-    other shapes is a CheckpointError."""
+    other shapes is a CheckpointError.
+
+    `observation` (the checkpoint's observation description) is for a
+    checkpoint that read some of this agent's entries, not all: each
+    network's first layer gets the checkpoint's weights on the entries both
+    read and zeros on the others, so the networks start out computing the
+    checkpoint's functions and learn to use the new entries."""
+    if observation is not None:
+      state = self._widened(state, observation)
     for name in self.network_names():
       if name not in state:
         raise checkpoint.CheckpointError(
@@ -260,6 +268,30 @@ class DDPG:
         first = str(e).strip().splitlines()[-1].strip()
         raise checkpoint.CheckpointError(
             f'{source}: its {name} does not fit this agent ({first})') from None
+
+  def _widened(self, state, observation):
+    """`state` with each network's first-layer weights laid out for this
+    agent's observation entries, zeros on those `observation` lacks."""
+    offsets, start = {}, 0
+    for key in self.flatten.keys:
+      size = int(np.prod(self.flatten.shapes[key], dtype=int))
+      offsets[key] = (start, size)
+      start += size
+    columns = torch.cat([torch.arange(offsets[k][0], offsets[k][0] + offsets[k][1])
+                         for k in observation['keys']])
+    old_size = len(columns)
+    state = dict(state)
+    for name in self.network_names():
+      if name not in state:
+        continue  # load_networks names it
+      weights = dict(state[name])
+      first = weights['net.0.weight']
+      widened = first.new_zeros(first.shape[0], first.shape[1] - old_size + self.flatten.size)
+      widened[:, columns] = first[:, :old_size]
+      widened[:, self.flatten.size:] = first[:, old_size:]  # a critic's action inputs
+      weights['net.0.weight'] = widened
+      state[name] = weights
+    return state
 
   def network_names(self):
     """The attributes holding networks (a checkpoint's keys for them)."""

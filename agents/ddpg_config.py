@@ -48,6 +48,12 @@ def get_config():
       # critic(s) and targets the agent starts from; observation_keys must
       # then name the observations that checkpoint read, in its order.
       warm_start='',
+      # With warm_start: the agent may read observation entries the
+      # checkpoint did not (a terrain's terrain_ahead on a course runner); the
+      # checkpoint's entries must be among them, of the same shapes. Their
+      # first-layer weights start at zero, so the networks start out
+      # computing the checkpoint's functions.
+      warm_start_new_entries=False,
       # The update compiled into one graph by torch.compile (agents/compiled_update.py):
       # faster per update, 10-80 s of compilation at the start, needs a C++ compiler.
       compile_update=False,
@@ -80,6 +86,7 @@ RULES = dict(
     param_noise_adapt_every=v.POSITIVE_INT,
     observation_keys=v.optional(v.STRINGS),
     warm_start=v.STRING,
+    warm_start_new_entries=v.BOOLEAN,
     compile_update=v.BOOLEAN,
 )
 

@@ -103,8 +103,8 @@ def get_config():
 # DDPG settings that mean nothing for the residual learner: it reads one
 # input the option layer makes, starts from zero, not a checkpoint, and
 # never acts at random (its correction starts at zero, the options act).
-RESIDUAL_LEARNER_OMITS = ('name', 'observation_keys', 'warm_start', 'random_steps',
-                          'random_steps_after_reset')
+RESIDUAL_LEARNER_OMITS = ('name', 'observation_keys', 'warm_start', 'warm_start_new_entries',
+                          'random_steps', 'random_steps_after_reset')
 
 
 RULES = dict(

@@ -84,14 +84,39 @@ def warm_start(agent, config, env_description):
   checkpoint `config.agent.warm_start` names. It must have been built for
   the environment `env_description` describes (the observation entries the
   agent reads, the action): on a task that offers more entries, name the
-  checkpoint's in `config.agent.observation_keys`."""
+  checkpoint's in `config.agent.observation_keys`, or read them all with
+  `config.agent.warm_start_new_entries` (the new ones start at zero weight)."""
+  what = f'config.agent.warm_start={config.agent.warm_start}'
   path = paths.resolve_path(config.agent.warm_start)
   payload = checkpoint.load(path, agent=config.agent.name)
+  saved = payload['env']
+  new_entries = (config.agent.get('warm_start_new_entries', False)
+                 and saved['observation'] != env_description['observation'])
   try:
-    checkpoint.check_env(path, payload['env'], env_description)
+    if new_entries:
+      check_new_entries(path, saved, env_description)
+    else:
+      checkpoint.check_env(path, saved, env_description)
   except checkpoint.CheckpointError as e:
-    hint = ("; set config.agent.observation_keys to the checkpoint's entries, in its order"
-            if payload['env']['observation'] != env_description['observation'] else '')
-    raise checkpoint.CheckpointError(
-        f'config.agent.warm_start={config.agent.warm_start}: {e}{hint}') from None
-  checkpoint.warm_start(agent, payload, f'config.agent.warm_start={config.agent.warm_start}')
+    hint = ("; set config.agent.observation_keys to the checkpoint's entries, in its order, "
+            'or config.agent.warm_start_new_entries=True to read the others from zero weights'
+            if saved['observation'] != env_description['observation'] and not new_entries
+            else '')
+    raise checkpoint.CheckpointError(f'{what}: {e}{hint}') from None
+  checkpoint.warm_start(agent, payload, what, new_entries=new_entries)
+
+
+def check_new_entries(path, saved, expected):
+  """For warm_start_new_entries: the checkpoint's observation entries are
+  among those the agent reads, of the same shapes, and the action is the same."""
+  checkpoint.check_env(path, dict(saved, observation=expected['observation']), expected)
+  shapes = expected['observation']['shapes']
+  for key, shape in saved['observation']['shapes'].items():
+    if key not in shapes:
+      raise checkpoint.CheckpointError(
+          f'checkpoint {path}: reads observation entry {key!r}, which this agent does not '
+          f'(it reads {list(shapes)})')
+    if list(shapes[key]) != list(shape):
+      raise checkpoint.CheckpointError(
+          f'checkpoint {path}: observation entry {key!r} has shape {list(shape)} there, '
+          f'{list(shapes[key])} here')

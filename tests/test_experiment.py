@@ -13,6 +13,7 @@ import pytest
 import torch
 
 from hier_composer.agents import checkpoint
+from hier_composer.agents import networks
 from hier_composer.agents.registry import AGENTS
 from hier_composer.launch import cli
 from hier_composer.launch import factory
@@ -273,6 +274,53 @@ def test_warm_start_begins_from_the_checkpoints_networks_on_another_task(tmp_pat
   with pytest.raises(ConfigError, match='config.agent.warm_start=runs/nowhere.pt: no such'):
     loop.run_experiment(config, tmp_path / 'missing')
   assert not (tmp_path / 'missing').exists()
+
+
+def test_warm_start_with_new_entries_starts_from_the_checkpoints_functions(tmp_path,
+                                                                          tiny_ddpg_run):
+  """The agent reads every entry of `obstacles`, the checkpoint only `run`'s:
+  the new entries' first-layer weights start at zero, so actor and critics
+  compute exactly the checkpoint's functions of the entries it read."""
+  source = checkpoint.load(os.path.join(tiny_ddpg_run, run_folder.CHECKPOINT))
+  config = tiny_config(task='obstacles', steps=100)
+  config.agent.update(warm_start=os.fspath(tiny_ddpg_run / run_folder.CHECKPOINT),
+                      warm_start_new_entries=True, random_steps=100, learning_starts=1000)
+  loop.run_experiment(config, tmp_path / 'widened')
+  saved = checkpoint.load(tmp_path / 'widened' / run_folder.CHECKPOINT)
+  keys = saved['env']['observation']['keys']
+  old_keys = source['env']['observation']['keys']
+  assert set(old_keys) < set(keys)
+  sizes = {k: int(torch.tensor(s).prod()) for k, s in saved['env']['observation']['shapes'].items()}
+  generator = torch.Generator().manual_seed(0)
+  observation = {k: torch.randn(8, sizes[k], generator=generator) for k in keys}
+  new_obs = torch.cat([observation[k] for k in keys], dim=1)
+  old_obs = torch.cat([observation[k] for k in old_keys], dim=1)
+  action = torch.rand(8, 6, generator=generator) * 2 - 1
+  hidden, norm = tuple(config.agent.hidden_sizes), config.agent.layer_norm
+  def network(name, weights, obs_size):
+    if 'critic' in name:
+      module = networks.Critic(obs_size, 6, hidden, norm)
+    else:
+      module = networks.Actor(obs_size, 6, hidden, norm, -torch.ones(6), torch.ones(6))
+    module.load_state_dict(weights)
+    return module
+  for name in ('actor', 'actor_target', 'critic', 'critic_target'):
+    new = network(name, saved['state'][name], new_obs.shape[1])
+    old = network(name, source['state'][name], old_obs.shape[1])
+    inputs = ((new_obs, action), (old_obs, action)) if 'critic' in name else ((new_obs,), (old_obs,))
+    with torch.no_grad():
+      assert torch.allclose(new(*inputs[0]), old(*inputs[1]), atol=1e-6), name
+    columns = [i for i, k in enumerate(k for k in keys for _ in range(sizes[k]))
+               if k not in old_keys]
+    assert columns and not saved['state'][name]['net.0.weight'][:, columns].any(), name
+  # Without the switch the same config is refused, naming both ways out.
+  config.agent.warm_start_new_entries = False
+  with pytest.raises(checkpoint.CheckpointError, match='warm_start_new_entries=True'):
+    loop.run_experiment(config, tmp_path / 'refused')
+  # A checkpoint entry the agent does not read is refused, in one line.
+  config.agent.update(warm_start_new_entries=True, observation_keys=('obstacle_distance',))
+  with pytest.raises(checkpoint.CheckpointError, match="reads observation entry '"):
+    loop.run_experiment(config, tmp_path / 'missing_entry')
 
 
 @pytest.mark.parametrize('script,args,expected', [

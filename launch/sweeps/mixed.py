@@ -12,7 +12,8 @@ fixed layouts of two other layout seeds:
   random_choice_specialists  the specialists' library fine-tuned, the
                              option drawn uniformly at random
   runner_warm_td3            flat DDPG with TD3's switches started from
-                             run_rough_600k (reading its observation entries)
+                             run_rough_600k, reading all of mixed's entries
+                             (terrain_ahead from zero weights)
   td3_transfer               the same started from the course baseline
   td3_scratch                DDPG with TD3's switches from scratch
   generalist_equal_steps     td3_scratch for as many env steps as
@@ -23,7 +24,6 @@ fixed layouts of two other layout seeds:
 import ml_collections
 
 from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
-from hier_composer.launch.sweeps import _course_observation_keys
 from hier_composer.launch.sweeps import COURSE_BASELINE
 from hier_composer.launch.sweeps import TD3_SWITCHES
 from hier_composer.launch.sweeps import terrain_specialists
@@ -32,7 +32,8 @@ RUNNER = ROUGH_600K_LIBRARY[0]
 SPECIALISTS = (RUNNER,) + tuple(terrain_specialists.checkpoint(t)
                                 for t in terrain_specialists.TERRAINS)
 OWN_STEPS = 200_000
-# run_rough_600k's 600k, the three specialists' pre-training, the 200k here.
+# run_rough_600k's 600k, the three specialists' own pre-training (each
+# warm-started from run_rough_600k), the 200k here.
 GENERALIST_STEPS = 600_000 + len(terrain_specialists.TERRAINS) * terrain_specialists.STEPS \
     + OWN_STEPS
 
@@ -52,9 +53,8 @@ def arms():
       'specialists_frozen': _meta(SPECIALISTS, finetune=False),
       'default_library_finetune': _meta(ROUGH_600K_LIBRARY),
       'random_choice_specialists': _meta(SPECIALISTS, meta_policy='uniform'),
-      'runner_warm_td3': _td3(warm_start=RUNNER, observation_keys=_course_observation_keys()),
-      'td3_transfer': _td3(warm_start=COURSE_BASELINE,
-                           observation_keys=_course_observation_keys()),
+      'runner_warm_td3': _td3(warm_start=RUNNER, warm_start_new_entries=True),
+      'td3_transfer': _td3(warm_start=COURSE_BASELINE, warm_start_new_entries=True),
       'td3_scratch': _td3(),
       'generalist_equal_steps': {'agent': 'ddpg', 'overrides': {
           'total_steps': GENERALIST_STEPS, 'agent': dict(TD3_SWITCHES)}},

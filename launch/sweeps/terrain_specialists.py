@@ -1,9 +1,11 @@
 """Specialist skills: one DDPG agent with TD3's switches pre-trained per
 terrain (hurdles, gaps, stairs), on that terrain alone with its task's full
-observation (the course's two entries and `terrain_ahead`), 300k env steps
-on random layouts (a new course each episode: a skill for the terrain, not
-one layout), evaluated every 20k env steps and at the end with 100 episodes
-on the terrain's fixed `train` layout. The finished runs are exported
+observation (the course's two entries and `terrain_ahead`), warm-started
+from run_rough_600k (its networks read `terrain_ahead` from zero weights:
+`warm_start_new_entries`), 200k env steps on random layouts (a new course
+each episode: a skill for the terrain, not one layout), evaluated every 20k
+env steps and at the end with 100 episodes on the terrain's fixed `train`
+layout. Each specialist's pre-training counts its 200k and the runner's 600k. The finished runs are exported
 (launch/export.py) as checkpoints/terrains/<terrain>_td3.pt with their
 cards, which add the evaluation on `mixed`; they are the options of
 launch/sweeps/mixed.py.
@@ -11,10 +13,12 @@ launch/sweeps/mixed.py.
 
 import ml_collections
 
+from hier_composer.agents.meta_config import ROUGH_600K_LIBRARY
 from hier_composer.launch.sweeps import TD3_SWITCHES
 
 TERRAINS = ('hurdles', 'gaps', 'stairs')
-STEPS = 300_000
+STEPS = 200_000
+RUNNER = ROUGH_600K_LIBRARY[0]
 
 
 def checkpoint(terrain):
@@ -28,7 +32,8 @@ def get_sweep():
       grid={'task': list(TERRAINS), 'seed': [0]},
       overrides={'total_steps': STEPS, 'eval_every': 20_000, 'checkpoint_every': 20_000,
                  'eval_episodes': 5, 'task': {'layout': 'random'}},
-      agent_overrides={'ddpg': dict(TD3_SWITCHES)},
+      agent_overrides={'ddpg': dict(TD3_SWITCHES, warm_start=RUNNER,
+                                            warm_start_new_entries=True)},
       evaluate_on=('train',),
       evaluate_episodes=100,
       cpus=1,
