@@ -60,7 +60,8 @@ def append_line(path, line):
 
 def missing_results(workdir, evaluate_on):
   """The files a finished sweep run has and this one lacks: result.json and
-  eval_<layout>.json for each layout of `evaluate_on`."""
+  eval_<name>.json for each evaluation name of `evaluate_on` (a layout, or a
+  sweep's evaluate_variants name)."""
   needed = [RESULT] + [f'eval_{layout}.json' for layout in evaluate_on]
   return [name for name in needed if not os.path.exists(os.path.join(workdir, name))]
 

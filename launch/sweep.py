@@ -24,6 +24,9 @@ A sweep file defines `get_sweep()` returning a ConfigDict:
                       agent and overrides (after the two above), so one
                       sweep compares variants of one agent (frozen and
                       fine-tuned options, scratch and transfer)
+    evaluate_variants {name: {task settings}}: more final evaluations, on
+                      variants of the task (held-out spacings, other mixes
+                      of segments), each into eval_<name>.json
     evaluate_episodes episodes of each of those evaluations
     evaluate_overrides task settings for those evaluations (e.g. a run that
                       trained with fall_ends_episode evaluated without it)
@@ -64,7 +67,7 @@ RUN_SPEC = 'run.json'
 
 
 DEFAULTS = dict(grid={}, overrides={}, agent_overrides={}, arms={}, evaluate_on=(),
-                evaluate_episodes=100,
+                evaluate_variants={}, evaluate_episodes=100,
                 evaluate_overrides={},
                 evaluate_seed=experiment_config.EVALUATION_SEED, cpus=1, gpus=0,
                 requires=())
@@ -86,8 +89,11 @@ def load_sweep(path):
       sweep[key] = value
   # Checked now, not after hours of training: the evaluations' settings
   # and the agents that agent_overrides names.
-  for entry in sweep.evaluate_on:
-    settings = dict(sweep.evaluate_overrides, **evaluation_overrides(entry, path))
+  for name in sweep.evaluate_variants:
+    if not re.fullmatch('[A-Za-z0-9_.-]+', name) or name.partition('@')[0] in LAYOUTS:
+      raise ConfigError(f'sweep file {path}: evaluate_variants name {name!r}: expected '
+                        f'letters, digits, _ . - (a file name), not a layout of {list(LAYOUTS)}')
+  for entry, settings in evaluations(sweep, path).items():
     check_settings(sweep.task, settings, prefix=f'sweep file {path}: evaluation {entry!r}: task')
   for agent in sweep.agent_overrides:
     if agent not in AGENTS:
@@ -117,6 +123,18 @@ def evaluation_overrides(entry, sweep_path=None):
     raise ConfigError(f'sweep file {sweep_path}: evaluate_on entry {entry!r}: expected a '
                       f'layout of {list(LAYOUTS)}, optionally @<layout seed> (e.g. train@7)')
   return dict(layout=layout, **({'train_layout_seed': int(seed)} if at else {}))
+
+
+def evaluations(sweep, sweep_path=None):
+  """{name: task settings} of a finished run's evaluations, in order: the
+  layouts of `evaluate_on`, then `evaluate_variants`, each over
+  `evaluate_overrides`."""
+  found = {entry: dict(sweep.evaluate_overrides, **evaluation_overrides(entry, sweep_path))
+           for entry in sweep.evaluate_on}
+  for name, settings in sweep.evaluate_variants.items():
+    settings = settings.to_dict() if hasattr(settings, 'to_dict') else dict(settings)
+    found[name] = dict(sweep.evaluate_overrides, **settings)
+  return found
 
 
 def _set(config, path, value):
@@ -196,7 +214,7 @@ def build_config(sweep, assignment):
 
 
 def is_finished(run_dir, sweep):
-  return not run_folder.missing_results(run_dir, sweep.evaluate_on)
+  return not run_folder.missing_results(run_dir, evaluations(sweep))
 
 
 def run_status(sweep, run_dir, total_steps):
@@ -214,7 +232,8 @@ def run_status(sweep, run_dir, total_steps):
     steps, returns = plot.read_curve(run_dir, train) if exists else ((), ())
     return (int(steps[-1]), float(returns[-1])) if len(steps) else None
   episode, evaluation = last_point(train=True), last_point(train=False)
-  missing = run_folder.missing_results(run_dir, sweep.evaluate_on)
+  names = list(evaluations(sweep))
+  missing = run_folder.missing_results(run_dir, names)
   if not missing:
     state = 'finished'
   elif run_folder.RESULT not in missing:
@@ -223,8 +242,8 @@ def run_status(sweep, run_dir, total_steps):
     state = 'training' if episode else 'not started'
   if state in ('training', 'evaluating') and not run_folder.lock_holder(run_dir):
     state = 'stopped'
-  evaluated = len(sweep.evaluate_on) - len([m for m in missing if m != run_folder.RESULT])
-  return {'state': state, 'evaluated': (evaluated, len(sweep.evaluate_on)),
+  evaluated = len(names) - len([m for m in missing if m != run_folder.RESULT])
+  return {'state': state, 'evaluated': (evaluated, len(names)),
           'steps': episode[0] if episode else 0, 'total_steps': total_steps,
           'last_eval': evaluation}
 
@@ -274,17 +293,16 @@ def run_one(sweep, name, assignment, sweep_dir, command=None):
       'name': name, 'assignment': assignment, 'arm': assignment.get('arm'),
       'agent': config.agent.name,
       'task': config.task.name, 'layout': config.task.get('layout'), 'seed': config.seed,
-      'evaluate_on': list(sweep.evaluate_on)})
+      'evaluate_on': list(evaluations(sweep))})
   loop.run_experiment(config, run_dir, resume=True, command=command)
   with run_folder.Lock(run_dir):  # as training does: one process at a time, seen by --status
-    for layout in sweep.evaluate_on:
-      out = os.path.join(run_dir, f'eval_{layout}.json')
+    for entry, settings in evaluations(sweep).items():
+      out = os.path.join(run_dir, f'eval_{entry}.json')
       if os.path.exists(out):
         continue
       summary = rollouts.evaluate_checkpoint(
           os.path.join(run_dir, run_folder.CHECKPOINT), sweep.evaluate_episodes,
-          seed=sweep.evaluate_seed,
-          task_overrides=dict(sweep.evaluate_overrides, **evaluation_overrides(layout)))
+          seed=sweep.evaluate_seed, task_overrides=settings)
       run_folder.write_json(out, summary)
   return name
 

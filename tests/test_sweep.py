@@ -99,6 +99,40 @@ def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path
     assert json.load(f)['evaluate_on'] == ['train', 'shifted', 'train@1', 'train@2']
 
 
+def test_variant_evaluations_get_their_settings_and_their_own_files(tmp_path, monkeypatch):
+  path = tmp_path / 'variants.py'
+  path.write_text(open(SMOKE).read().replace("task='run'", "task='mixed'").replace(
+      'evaluate_on=()', "evaluate_on=('train',), evaluate_overrides={'pit_penalty': 1.0}, "
+      "evaluate_variants={'wide': {'layout': 'random', 'spacing': (6.0, 12.0)}, "
+      "'no_pits': {'layout': 'random', 'segment_kinds': ('block', 'hurdle')}}"))
+  spec = sweep.load_sweep(str(path))
+  assert list(sweep.evaluations(spec)) == ['train', 'no_pits', 'wide']  # variants sorted
+  name, assignment = sweep.expand(spec)[0]
+  calls = []
+  monkeypatch.setattr(sweep.loop, 'run_experiment', lambda *args, **kwargs: None)
+  monkeypatch.setattr(sweep.rollouts, 'evaluate_checkpoint',
+                      lambda path, episodes, seed, task_overrides: calls.append(task_overrides)
+                      or {'returns': [0.0]})
+  sweep.run_one(spec, name, assignment, str(tmp_path / 'runs'))
+  assert calls == [{'pit_penalty': 1.0, 'layout': 'train'},
+                   {'pit_penalty': 1.0, 'layout': 'random', 'segment_kinds': ('block', 'hurdle')},
+                   {'pit_penalty': 1.0, 'layout': 'random', 'spacing': (6.0, 12.0)}]
+  run_dir = tmp_path / 'runs' / name
+  assert {'eval_train.json', 'eval_wide.json', 'eval_no_pits.json'} <= set(os.listdir(run_dir))
+  (run_dir / 'result.json').write_text('{}')
+  assert sweep.is_finished(str(run_dir), spec)
+  (run_dir / 'eval_wide.json').unlink()
+  assert not sweep.is_finished(str(run_dir), spec)
+  # Settings the task does not take, or a name that is a layout, fail at load.
+  for variants, match in (("{'wide': {'spacing': 'far'}}", "evaluation 'wide': task.spacing"),
+                          ("{'shifted': {'spacing': (1.0, 2.0)}}", "evaluate_variants name 'shifted'"),
+                          ("{'a/b': {}}", "evaluate_variants name 'a/b'")):
+    path.write_text(open(SMOKE).read().replace("task='run'", "task='mixed'").replace(
+        'evaluate_on=()', f'evaluate_variants={variants}'))
+    with pytest.raises(ConfigError, match=re.escape(match)):
+      sweep.load_sweep(str(path))
+
+
 def test_the_default_librarys_flip_aware_sweep_fine_tunes_with_falls_ending_training_only():
   spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps',
                                        'rough_library_long_run_flip_aware.py'))

@@ -1,8 +1,10 @@
 """Where composition must pay: the `mixed` course (blocks, hurdles, stairs
 and pits in one episode), dense reward, 200k env steps of each arm's own on
 the fixed `train` layout, evaluated every 10k env steps (the learning
-curves) and at the end with 100 episodes on `train`, `shifted` and the
-fixed layouts of two other layout seeds:
+curves) and at the end with 100 episodes on `train`, `shifted`, the
+fixed layouts of two other layout seeds, and held-out variants (HELD_OUT:
+a new random layout every episode with wider or tighter spacing, or with
+other mixes of segment kinds):
 
   specialists_finetune       the meta-controller over run_rough_600k and
                              the three terrain specialists
@@ -38,6 +40,15 @@ GENERALIST_STEPS = 600_000 + len(terrain_specialists.TERRAINS) * terrain_special
     + OWN_STEPS
 
 
+# Held-out evaluations, each on a new random layout every episode.
+HELD_OUT = {
+    'wide_spacing': {'layout': 'random', 'spacing': (6.0, 12.0)},
+    'tight_spacing': {'layout': 'random', 'spacing': (2.0, 4.0)},
+    'no_pits': {'layout': 'random', 'segment_kinds': ('block', 'hurdle', 'stairs')},
+    'hurdles_and_pits': {'layout': 'random', 'segment_kinds': ('hurdle', 'gap')},
+}
+
+
 def _meta(library, finetune=True, **agent):
   return {'agent': 'dqn_meta', 'overrides': {'agent': dict(
       {'option_paths': tuple(library), 'finetune': {'enabled': finetune}}, **agent)}}
@@ -70,6 +81,7 @@ def get_sweep(reward='dense'):
                  'eval_episodes': 5, 'task': {'layout': 'train', 'reward': reward}},
       arms=arms(),
       evaluate_on=('train', 'shifted', 'train@1', 'train@2'),
+      evaluate_variants=HELD_OUT,
       evaluate_episodes=100,
       cpus=1,
       requires=tuple((terrain_specialists.checkpoint(t), 'launch/sweeps/terrain_specialists.py')
