@@ -16,8 +16,11 @@ the return every other method had at N; with --ablation_reference, the
 ablation table; then, for evaluations that counted them, where the flips
 happen: near a block (or a terrain's feature), at a switch of option,
 with the base rates and the options' usage, and the seconds spent before
-and on blocks) and <out>_curves.png (evaluation return vs env steps,
-mean over seeds with a 95% bootstrap band).
+and on blocks, and on terrain courses which option runs at which kind of
+feature) and <out>_curves.png (evaluation return vs env steps, mean over
+seeds with a 95% bootstrap band), and on terrain courses
+<out>_usage_by_kind.png (the options' shares of the env steps at each kind
+of feature, on `train`).
 With --targets=METHOD it writes only the adaptation benchmark's targets
 instead, one row per terrain (each --dir one terrain's sweep) and
 meta-controller method, against METHOD learning from scratch.
@@ -31,12 +34,14 @@ import argparse
 
 from hier_composer.launch import run_folder
 from hier_composer.launch.results.figures import curves
+from hier_composer.launch.results.figures import kind_usage
 from hier_composer.launch.results.methods import collect
 from hier_composer.launch.results.run_files import archive
 from hier_composer.launch.results.tables import ablation_table
 from hier_composer.launch.results.tables import adaptation_table
 from hier_composer.launch.results.tables import block_time_table
 from hier_composer.launch.results.tables import flips_table
+from hier_composer.launch.results.tables import kind_usage_table
 from hier_composer.launch.results.tables import MEDIAN_OVER_RUNS
 from hier_composer.launch.results.tables import speedup_table
 from hier_composer.launch.results.tables import steps_table
@@ -145,6 +150,11 @@ def main():
   if flips:
     markdown += ('\nWhere the evaluation episodes flip (shares of all flips; '
                  'the base rates in brackets):\n\n' + flips)
+  by_kind = kind_usage_table(groups)
+  if by_kind:
+    markdown += ('\nWhich option runs at which kind of feature (means over the runs of '
+                 'the env steps per episode over or just before each kind, and each '
+                 'option\'s share of them):\n\n' + by_kind)
   block_time = block_time_table(groups)
   if block_time:
     markdown += ('\nWhere the evaluation episodes spend their time (means over the '
@@ -154,6 +164,7 @@ def main():
       archive(sweep_dir, args.archive)
   run_folder.write_text(f'{args.out}.md', markdown)
   curves(groups, f'{args.out}_curves.png', count)
+  kind_usage(groups, f'{args.out}_usage_by_kind.png')
   print(markdown)
 
 

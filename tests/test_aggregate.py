@@ -450,3 +450,27 @@ def test_a_method_is_described_by_data_and_named_from_it(tmp_path):
   assert methods.find([uniform, copies], str(copies), 'reference') is copies
   with pytest.raises(ValueError, match=r"reference 'x': no such method evaluated on train"):
     methods.find([uniform], 'x', 'reference')
+
+
+def test_option_usage_by_feature_kind_is_each_options_share_there(tmp_path):
+  for name, (hurdle_a, hurdle_b, gap_a) in {'m0': (30, 10, 5), 'm1': (10, 30, 15)}.items():
+    _fake_run(tmp_path, name, 'dqn_meta', 'train', {'train': [1.0]})
+    path = tmp_path / name / 'eval_train.json'
+    path.write_text(json.dumps(dict(
+        json.loads(path.read_text()), **{
+            'steps_at/hurdle/a_mean': hurdle_a, 'steps_at/hurdle/b_mean': hurdle_b,
+            'steps_at/gap/a_mean': gap_a, 'steps_at/gap/b_mean': 0.0,
+            'steps_at/stairs/a_mean': 0.0, 'steps_at/stairs/b_mean': 0.0})))
+  _fake_run(tmp_path, 'd0', 'ddpg', 'train', {'train': [1.0]})
+  groups = methods.collect(tmp_path)
+  usage = tables.usage_by_kind(groups[('dqn_meta (trained on train)', 'train')])
+  assert usage == {'hurdle': (40.0, {'a': 0.5, 'b': 0.5}), 'gap': (10.0, {'a': 1.0, 'b': 0.0})}
+  assert tables.usage_by_kind(groups[('ddpg (trained on train)', 'train')]) == {}
+  markdown = tables.kind_usage_table(groups)
+  assert '| dqn_meta (trained on train) | train | hurdle | 40.0 | a 0.50, b 0.50 |' in markdown
+  assert 'stairs' not in markdown and 'ddpg' not in markdown  # never there, not counted
+  from hier_composer.launch.results import figures  # pylint: disable=g-import-not-at-top
+  assert figures.kind_usage(groups, tmp_path / 'usage.png')
+  assert (tmp_path / 'usage.png').stat().st_size > 1000
+  assert not figures.kind_usage(groups, tmp_path / 'none.png', layout='shifted')
+  assert not (tmp_path / 'none.png').exists()

@@ -129,6 +129,39 @@ def flips_table(groups):
   return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
 
 
+def usage_by_kind(runs):
+  """{kind: (env steps per episode at it, {option: share of those steps})},
+  means over `runs` (evaluation summaries of one method and layout) of the
+  option layer's `steps_at/<kind>/<option>_mean`; {} where the evaluations
+  did not count them (off terrain courses, flat agents)."""
+  keys = [k for k in runs[0] if k.startswith('steps_at/') and k.endswith('_mean')]
+  if not keys or not all(all(k in r for k in keys) for r in runs):
+    return {}
+  steps = {}
+  for key in keys:
+    kind, option = key[len('steps_at/'):-len('_mean')].split('/', 1)
+    steps.setdefault(kind, {})[option] = float(np.mean([r[key] for r in runs]))
+  found = {}
+  for kind, by_option in steps.items():
+    total = sum(by_option.values())
+    if total > 0:
+      found[kind] = (total, {o: v / total for o, v in by_option.items()})
+  return found
+
+
+def kind_usage_table(groups):
+  """Which option runs at which kind of feature, per method and evaluation
+  layout whose evaluations counted it: the env steps per episode over or
+  just before each kind, and each option's share of them."""
+  lines = ['| method | eval layout | feature kind | env steps per episode there | '
+           'option shares there |', '|---|---|---|---|---|']
+  for (method, layout), runs in sorted(groups.items()):
+    for kind, (steps, shares) in usage_by_kind(runs).items():
+      cells = ', '.join(f'{o} {share:.2f}' for o, share in shares.items())
+      lines.append(f'| {method} | {layout} | {kind} | {steps:.1f} | {cells} |')
+  return '\n'.join(lines) + '\n' if len(lines) > 2 else ''
+
+
 def steps_table(groups, thresholds, count_pretraining=False):
   """Sample cost: per method and return threshold, the median env steps its
   runs took to first reach it (with `count_pretraining`, their
