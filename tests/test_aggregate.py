@@ -11,6 +11,7 @@ from hier_composer.launch import plot
 from hier_composer.launch.results import methods
 from hier_composer.launch.results import run_files
 from hier_composer.launch.results import tables
+from hier_composer.launch.sweeps import COURSE_BASELINE
 
 
 def _fake_run(sweep_dir, name, agent, layout, returns_by_layout, agent_config=None, task=None):
@@ -148,6 +149,11 @@ def test_env_steps_to_reach_reads_env_steps_and_pretraining(tmp_path, monkeypatc
             {'name': 'ddpg', 'warm_start': 'checkpoints/a.pt'})
   assert run_files.pretraining_env_steps(tmp_path / 'transfer' / 'd1') == 1000
   assert [m for m, _ in methods.collect(tmp_path / 'transfer')] == [
+      'ddpg+transfer(a) (trained on train)']
+  # The course baseline is the transfer arms' default source, named by '+transfer' alone.
+  _fake_run(tmp_path / 'baseline', 'd2', 'ddpg', 'train', {'train': [1]},
+            {'name': 'ddpg', 'warm_start': COURSE_BASELINE})
+  assert [m for m, _ in methods.collect(tmp_path / 'baseline')] == [
       'ddpg+transfer (trained on train)']
   markdown = tables.steps_table(methods.collect(tmp_path / 'sweep'), [100, 115, 200])
   assert '| ddpg (trained on train) | 1 | 0 | 2,000 (1/1) | 2,000 (1/1) | 2,000 (1/1) |' in markdown

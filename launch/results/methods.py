@@ -1,5 +1,6 @@
 """A method, described by data: the agent, its options' library, the
-switches that make it a variant, the layout it was trained on; its name
+switches that make it a variant (a transfer with its source), the layout it
+was trained on; its name
 (what the tables print and the command line takes) is made from them."""
 
 import collections
@@ -64,6 +65,17 @@ def _library_name(option_paths):
   return ','.join(os.path.splitext(os.path.basename(p))[0] for p in option_paths)
 
 
+def _transfer_source(warm_start):
+  """'' for a warm start from the course baseline (the adaptation
+  benchmark's transfer arm), else the checkpoint's file name in brackets,
+  '(run_rough_600k)', so that transfers from different sources get rows of
+  their own."""
+  from hier_composer.launch.sweeps import COURSE_BASELINE  # pylint: disable=g-import-not-at-top
+  if os.path.normpath(warm_start) == os.path.normpath(COURSE_BASELINE):
+    return ''
+  return f'({os.path.splitext(os.path.basename(warm_start))[0]})'
+
+
 def _differing(saved, defaults, prefix=''):
   """{dotted key: saved value} where a saved setting differs from its
   default (a setting saved before it existed has its default)."""
@@ -124,7 +136,7 @@ def method_name(run_dir, spec):
   if agent.get('twin_critics'):
     variant += '+td3'
   if agent.get('warm_start'):
-    variant += '+transfer'
+    variant += '+transfer' + _transfer_source(agent['warm_start'])
   if task.get('fall_ends_episode'):
     variant += '+fall_ends'
   if task.get('flip_penalty'):
