@@ -4,7 +4,7 @@ the fixed `train` layout, evaluated every 10k env steps (the learning
 curves) and at the end with 100 episodes on `train`, `shifted`, the
 fixed layouts of two other layout seeds, and held-out variants (HELD_OUT:
 a new random layout every episode with wider or tighter spacing, or with
-other mixes of segment kinds):
+other mixes of segment kinds); DDPG updates compiled (compile_update):
 
   specialists_finetune       the meta-controller over run_rough_600k and
                              the three terrain specialists
@@ -51,11 +51,13 @@ HELD_OUT = {
 
 def _meta(library, finetune=True, **agent):
   return {'agent': 'dqn_meta', 'overrides': {'agent': dict(
-      {'option_paths': tuple(library), 'finetune': {'enabled': finetune}}, **agent)}}
+      {'option_paths': tuple(library),
+       'finetune': {'enabled': finetune, 'compile_update': finetune}}, **agent)}}
 
 
 def _td3(**agent):
-  return {'agent': 'ddpg', 'overrides': {'agent': dict(TD3_SWITCHES, **agent)}}
+  return {'agent': 'ddpg', 'overrides': {'agent': dict(TD3_SWITCHES, compile_update=True,
+                                                        **agent)}}
 
 
 def arms():
@@ -68,7 +70,8 @@ def arms():
       'td3_transfer': _td3(warm_start=COURSE_BASELINE, warm_start_new_entries=True),
       'td3_scratch': _td3(),
       'generalist_equal_steps': {'agent': 'ddpg', 'overrides': {
-          'total_steps': GENERALIST_STEPS, 'agent': dict(TD3_SWITCHES)}},
+          'total_steps': GENERALIST_STEPS,
+          'agent': dict(TD3_SWITCHES, compile_update=True)}},
   }
 
 

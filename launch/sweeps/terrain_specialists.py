@@ -5,7 +5,9 @@ from run_rough_600k (its networks read `terrain_ahead` from zero weights:
 `warm_start_new_entries`), 200k env steps on random layouts (a new course
 each episode: a skill for the terrain, not one layout), evaluated every 20k
 env steps and at the end with 100 episodes on the terrain's fixed `train`
-layout. Each specialist's pre-training counts its 200k and the runner's 600k. The finished runs are exported
+layout. Each specialist's pre-training counts its 200k and the runner's 600k.
+Updates are compiled (compile_update: the same updates to float rounding,
+faster). The finished runs are exported
 (launch/export.py) as checkpoints/terrains/<terrain>_td3.pt with their
 cards, which add the evaluation on `mixed`; they are the options of
 launch/sweeps/mixed.py.
@@ -33,7 +35,8 @@ def get_sweep():
       overrides={'total_steps': STEPS, 'eval_every': 20_000, 'checkpoint_every': 20_000,
                  'eval_episodes': 5, 'task': {'layout': 'random'}},
       agent_overrides={'ddpg': dict(TD3_SWITCHES, warm_start=RUNNER,
-                                            warm_start_new_entries=True)},
+                                            warm_start_new_entries=True,
+                                            compile_update=True)},
       evaluate_on=('train',),
       evaluate_episodes=100,
       cpus=1,
