@@ -60,6 +60,22 @@ def run_means(pattern, layout):
   return means
 
 
+def runs_so_far(train):
+  """One line: each arm's mean of run means on `train`, its runs of those
+  planned and its range (the line the README quotes)."""
+  parts = []
+  for arm in ARMS:
+    values = list(train[arm].values())
+    if not values:
+      parts.append(f'{arm} no runs yet (0 of {PLANNED[arm]})')
+    elif len(values) == 1:
+      parts.append(f'{arm} {values[0]:.1f} (1 of {PLANNED[arm]})')
+    else:
+      parts.append(f'{arm} {np.mean(values):.1f} ({len(values)} of {PLANNED[arm]} runs, '
+                   f'{min(values):.1f} to {max(values):.1f})')
+  return 'Runs so far, mean return on train: ' + '; '.join(parts) + '.'
+
+
 def main():
   print('Per-run mean return over 100 final evaluation episodes (seed 12345); '
         'runs finished of those planned:\n')
@@ -95,6 +111,8 @@ def main():
         met[arm] = verdict if complete else f'{verdict} so far'
       print(f'| {arm} | {layout} | {x.size} of {PLANNED[arm]} | {p:.2f} | '
             f'[{low:.2f}, {high:.2f}] | {verdict}{"" if complete else " so far"} |')
+  print()
+  print(runs_so_far(train))
   print()
   if all(met.get(arm) == 'yes' for arm in RULE):
     print('Verdict: composition credited (the rule holds against every arm).')
