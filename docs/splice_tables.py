@@ -1,14 +1,14 @@
 r"""Copies generated tables into the hand-written docs, so they never drift.
 
-`launch/aggregate.py` writes its tables to files of their own
-(docs/rough_library.md, docs/rough_library_summary.md, ...); the experiment
-pages (docs/experiments/<name>/README.md) quote some of them beside their
-prose. Each quoted block follows a marker naming its source:
+`launch/aggregate.py` writes its tables to files of their own (e.g.
+docs/experiments/composable_library/rough_library.md); the experiment pages
+(docs/experiments/<name>/README.md) and the README quote some of them
+beside their prose. Each quoted block follows a marker naming its source:
 
-    <!-- generated: docs/rough_library.md, table 3 -->
+    <!-- generated: docs/experiments/composable_library/rough_library.md, table 3 -->
     | method | ... |            (the source's 3rd table, replaced as a whole)
 
-    <!-- generated: docs/rough_library.md, line "Best final return:" -->
+    <!-- generated: docs/experiments/composable_library/rough_library.md, line "Best final return:" -->
     Best final return: ...     (the source's first line with that prefix)
 
     python docs/splice_tables.py docs/experiments/*/README.md          # rewrite

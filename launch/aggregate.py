@@ -1,6 +1,6 @@
 r"""Collects a sweep's evaluations into tables and learning curves.
 
-    python launch/aggregate.py --dir=runs/table1 --out=docs/table1
+    python launch/aggregate.py --dir=runs/table1 --out=docs/experiments/report_tables/table1
     python launch/aggregate.py --dir=runs/table1 --dir=runs/finetune --out=docs/all
 
 Writes <out>.md (with --summary_baseline, first one row per method against

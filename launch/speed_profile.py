@@ -4,7 +4,7 @@ one, within 1 m before one, 1-4 m before, farther), and, under the option
 layer, which option ran there and how fast.
 
     python launch/speed_profile.py --checkpoint=checkpoints/hierarchy/meta_rough_finetune.pt \
-        --layout=train --episodes=20 --markdown=docs/speed_profile_hierarchy.md
+        --layout=train --episodes=20 --markdown=docs/experiments/speed/speed_profile_hierarchy.md
 
 A runner that hesitates at blocks shows it as a low speed in the zones at
 and on them. Each env step counts in the zone where it ended: the course's
