@@ -11,8 +11,8 @@ beside their prose. Each quoted block follows a marker naming its source:
     <!-- generated: docs/experiments/composable_library/rough_library.md, line "Best final return:" -->
     Best final return: ...     (the source's first line with that prefix)
 
-    python docs/splice_tables.py docs/experiments/*/README.md          # rewrite
-    python docs/splice_tables.py --check docs/experiments/*/README.md  # exit 1 if stale
+    python docs/splice_tables.py README.md docs/experiments/*/README.md          # rewrite
+    python docs/splice_tables.py --check README.md docs/experiments/*/README.md  # exit 1 if stale
 
 Paths in markers are relative to the repository root. The quoted block
 sits directly under its marker: a table marker replaces the table there

@@ -1,7 +1,7 @@
 r"""Collects a sweep's evaluations into tables and learning curves.
 
-    python launch/aggregate.py --dir=runs/table1 --out=docs/experiments/report_tables/table1
-    python launch/aggregate.py --dir=runs/table1 --dir=runs/finetune --out=docs/all
+    python launch/aggregate.py --dir=runs/table1 --out=runs/table1_summary
+    python launch/aggregate.py --dir=runs/table1 --dir=runs/finetune --out=runs/all
 
 Writes <out>.md (with --summary_baseline, first one row per method against
 the baseline trained on its own layout; then per method and evaluation

@@ -1,7 +1,7 @@
 r"""Learning curves to PNG: evaluation return vs env steps, mean and spread
 over the seeds of each group of runs.
 
-    python launch/plot.py --out=docs/run_curve.png runs/run_ddpg_s*
+    python launch/plot.py --out=runs/run_curve.png runs/run_ddpg_s*
     python launch/plot.py --out=curves.png --group=ddpg:runs/obst_ddpg_s* \
         --group=hier:runs/obst_meta_s*
 
