@@ -3,7 +3,7 @@ r"""How the last 5-episode evaluation during training compares with the
 archived run that has both (docs/runs/<sweep>/<run>/eval.csv, its last row,
 and eval_train.json), to read the learning curves' swings as noise or not.
 
-    python docs/experiments/adaptation_benchmark/noise.py
+    python docs/experiments/adaptation_benchmark/noise.py > docs/experiments/adaptation_benchmark/noise.md
 """
 
 import csv
@@ -31,7 +31,7 @@ def main():
     above += last > hundred
     below += last < hundred
     equal += last == hundred
-  print(f'{above + below + equal} runs with both: the last 5-episode evaluation lies above the '
+  print(f'Runs with both: {above + below + equal}; the last 5-episode evaluation lies above the '
         f'100-episode one on train in {above}, below it in {below}, equal in {equal}.')
 
 
