@@ -60,6 +60,12 @@ def run_means(pattern, layout):
   return means
 
 
+def best_case(a, x, missing):
+  """P(A > X) at its highest over X's `missing` runs to come: each below
+  every run of A. Under THRESHOLD, the rule fails whatever they return."""
+  return stats.probability_of_improvement(a, np.concatenate([x, np.full(missing, -np.inf)]))
+
+
 def runs_so_far(train):
   """One line: each arm's mean of run means on `train`, its runs of those
   planned and its range (the line the README quotes)."""
@@ -95,7 +101,7 @@ def main():
   print('\nP(hierarchy_finetune > X) over run means, with its 95% bootstrap interval:\n')
   print('| X | layout | runs of X | P(A > X) | 95% CI | rule met (>= 0.75, CI above 0.5) |')
   print('|---|---|---|---|---|---|')
-  met = {}
+  met, figures = {}, {}
   for arm in list(RULE) + ['TD3 baseline']:
     for layout, means in (('train', train), ('shifted', shifted)):
       x = np.array(list(means[arm].values()))
@@ -106,20 +112,32 @@ def main():
       p = stats.probability_of_improvement(a, x)
       low, high = stats.probability_of_improvement_ci(a, x)
       verdict = 'yes' if p >= THRESHOLD and low > 0.5 else 'no'
-      complete = x.size >= PLANNED[arm]
+      missing = PLANNED[arm] - x.size
+      if missing <= 0:
+        status = verdict
+      else:
+        best = best_case(a, x, missing)
+        status = (f'no, decided (at best {best:.2f}, if the {missing} missing run'
+                  f'{"s" if missing > 1 else ""} fell below every A run)'
+                  if best < THRESHOLD else f'{verdict} so far')
       if arm in RULE and layout == 'train':
-        met[arm] = verdict if complete else f'{verdict} so far'
+        met[arm] = status
+        figures[arm] = (f'{p:.2f} [{low:.2f}, {high:.2f}] over {x.size} of {PLANNED[arm]} runs' +
+                        (f', at most {best_case(a, x, missing):.2f} whatever the rest return'
+                         if missing > 0 else ''))
       print(f'| {arm} | {layout} | {x.size} of {PLANNED[arm]} | {p:.2f} | '
-            f'[{low:.2f}, {high:.2f}] | {verdict}{"" if complete else " so far"} |')
+            f'[{low:.2f}, {high:.2f}] | {status} |')
   print()
   print(runs_so_far(train))
   print()
+  failing = [arm for arm in RULE if met.get(arm, '').startswith('no') and
+             'so far' not in met[arm]]
   if all(met.get(arm) == 'yes' for arm in RULE):
     print('Verdict: composition credited (the rule holds against every arm).')
-  elif any(met.get(arm) == 'no' for arm in RULE):
-    failing = [arm for arm in RULE if met.get(arm) == 'no']
-    print(f'Verdict: composition not credited: the rule fails against {", ".join(failing)} '
-          'with all its seeds.')
+  elif failing:
+    print('Verdict: composition not credited on the block course: hierarchy_finetune '
+          'does not beat ' + '; nor '.join(
+              f'{arm} (P(A > X) {figures[arm]})' for arm in failing) + '.')
   else:
     print('Verdict: not yet known: ' + ', '.join(
         f'{arm} {met.get(arm, "no runs")}' for arm in RULE) + '.')
