@@ -4,9 +4,10 @@ r"""Exports a finished run as a shippable checkpoint with a JSON card.
 
 The exported file is the run's checkpoint without its replay buffer (same
 format, loads with weights_only=True). The card beside it (run.json) holds
-the command that trained it, its seed, env steps, wall time, and a fresh
-evaluation (return, speed, upright / airborne fractions, peak height) on
-its own task and on each `--also_on` task: `task`, `task:layout` or
+the command that trained it, its seed, env steps (its own, and those that
+pre-trained its options or its warm start, from their cards), wall time,
+and a fresh evaluation (return, speed, upright / airborne fractions, peak
+height) on its own task and on each `--also_on` task: `task`, `task:layout` or
 `task:key=value,...` (task settings), e.g. `--also_on=obstacles:num_blocks=0
 --also_on=obstacles:train`: a primitive that reads the course's
 observation on flat ground and alone on the course. Nothing is written
@@ -28,6 +29,7 @@ from hier_composer import check_settings
 from hier_composer.launch import cli
 from hier_composer.launch import rollouts
 from hier_composer.launch import run_folder
+from hier_composer.launch.results import run_files
 from hier_composer.launch.configs import experiment as experiment_config
 
 flags.DEFINE_string('workdir', None, 'Finished run folder.', required=True)
@@ -94,6 +96,9 @@ def export(workdir, out, episodes, seed, also_on=()):
         'resumed_with': commands[1:],
         'seed': checkpoint.saved_config(payload)['seed'],
         'env_steps': payload['progress']['step'],
+        # What trained its options or its warm start, from their cards
+        # (None when one has none): env_steps + this is what it cost in all.
+        'pretraining_env_steps': run_files.pretraining_env_steps(workdir),
         'wall_time_s': round(payload['progress']['wall_time'], 1),
         'evaluation': _evaluation(summary),
         'evaluation_returns': summary['returns'],

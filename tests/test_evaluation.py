@@ -101,6 +101,15 @@ def test_evaluate_takes_any_task_setting(tiny_ddpg_run, tmp_path):
     rollouts.load_config(tiny_ddpg_run / 'checkpoint.pt', 'obstacles', {'spacing': (-1.0, 2.0)})
 
 
+def test_an_exported_hierarchy_card_counts_its_options_pretraining(tmp_path):
+  run = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'data', 'run_folders',
+                     'dqn_meta_obstacles')
+  card = export.export(run, str(tmp_path / 'meta.pt'), episodes=1, seed=0)
+  # The default library's cards: run_rough_600k 600k, jump_far_rough 300k, run_td3 260k.
+  assert card['pretraining_env_steps'] == 1_160_000
+  assert card['env_steps'] == checkpoint.load(str(tmp_path / 'meta.pt'))['progress']['step']
+
+
 def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
   out = tmp_path / 'primitive.pt'
   with pytest.raises(ConfigError, match='no_such_setting'):
@@ -119,6 +128,7 @@ def test_export_drops_the_replay_and_writes_a_card(tiny_ddpg_run, tmp_path):
   saved = json.loads((tmp_path / 'primitive.json').read_text())
   assert saved == card
   assert card['env_steps'] == 300 and card['command'].startswith('python launch/train.py')
+  assert card['pretraining_env_steps'] == 0  # trained from scratch
   for key in ('return_mean', 'mean_speed_mean', 'upright_fraction_mean',
               'airborne_fraction_mean', 'peak_height_mean'):
     assert key in card['evaluation']
