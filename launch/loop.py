@@ -102,9 +102,17 @@ def run_experiment(config, workdir, resume=False, command=None):
   if found and not resume:
     raise RunFolderError(f'{workdir} already holds a run ({", ".join(found)}): pass '
                          '--resume to continue it or choose another --workdir')
+  created = not os.path.exists(workdir)
   os.makedirs(workdir, exist_ok=True)
-  with run_folder.Lock(workdir):
-    return _run_locked(config, workdir, resume, command)
+  try:
+    with run_folder.Lock(workdir):
+      return _run_locked(config, workdir, resume, command)
+  except BaseException:
+    # Stopped before writing anything (e.g. a warm start that does not fit
+    # the task, found once the environment is built): no empty folder left.
+    if created and os.path.isdir(workdir) and not os.listdir(workdir):
+      os.rmdir(workdir)
+    raise
 
 
 class Run:

@@ -317,6 +317,11 @@ def test_warm_start_with_new_entries_starts_from_the_checkpoints_functions(tmp_p
   config.agent.warm_start_new_entries = False
   with pytest.raises(checkpoint.CheckpointError, match='warm_start_new_entries=True'):
     loop.run_experiment(config, tmp_path / 'refused')
+  assert not (tmp_path / 'refused').exists()  # refused: no empty run folder left
+  (tmp_path / 'given').mkdir()
+  with pytest.raises(checkpoint.CheckpointError):
+    loop.run_experiment(config, tmp_path / 'given')
+  assert (tmp_path / 'given').is_dir()  # a folder the user made stays
   # A checkpoint entry the agent does not read is refused, in one line.
   config.agent.update(warm_start_new_entries=True, observation_keys=('obstacle_distance',))
   with pytest.raises(checkpoint.CheckpointError, match="reads observation entry '"):
