@@ -272,13 +272,7 @@ class DDPG:
   def _widened(self, state, observation):
     """`state` with each network's first-layer weights laid out for this
     agent's observation entries, zeros on those `observation` lacks."""
-    offsets, start = {}, 0
-    for key in self.flatten.keys:
-      size = int(np.prod(self.flatten.shapes[key], dtype=int))
-      offsets[key] = (start, size)
-      start += size
-    columns = torch.cat([torch.arange(offsets[k][0], offsets[k][0] + offsets[k][1])
-                         for k in observation['keys']])
+    columns = self.flatten.columns(observation['keys'])
     old_size = len(columns)
     state = dict(state)
     for name in self.network_names():

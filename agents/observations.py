@@ -33,6 +33,12 @@ class ObservationFlattener:
     return np.concatenate(
         [np.asarray(observation[k], dtype=np.float32).ravel() for k in self.keys])
 
+  def columns(self, keys):
+    """The indices in the flat vector of entries `keys`, in that order."""
+    starts = np.cumsum([0] + [int(np.prod(self.shapes[k], dtype=int)) for k in self.keys])
+    where = {k: range(starts[i], starts[i + 1]) for i, k in enumerate(self.keys)}
+    return [i for k in keys for i in where[k]]
+
   def describe(self):
     return {'keys': list(self.keys),
             'shapes': {k: list(s) for k, s in self.shapes.items()}}
