@@ -101,11 +101,13 @@ def main():
   print('\nP(hierarchy_finetune > X) over run means, with its 95% bootstrap interval:\n')
   print('| X | layout | runs of X | P(A > X) | 95% CI | rule met (>= 0.75, CI above 0.5) |')
   print('|---|---|---|---|---|---|')
-  met, figures = {}, {}
+  met, figures, failing = {}, {}, []
+  layouts = (('train', train), ('shifted', shifted))
+  hierarchy = {layout: np.array(list(means['hierarchy_finetune'].values()))
+               for layout, means in layouts}
   for arm in list(RULE) + ['TD3 baseline']:
-    for layout, means in (('train', train), ('shifted', shifted)):
-      x = np.array(list(means[arm].values()))
-      a = np.array(list(means['hierarchy_finetune'].values()))
+    for layout, means in layouts:
+      x, a = np.array(list(means[arm].values())), hierarchy[layout]
       if not x.size:
         print(f'| {arm} | {layout} | 0 | - | - | not yet known |')
         continue
@@ -113,25 +115,26 @@ def main():
       low, high = stats.probability_of_improvement_ci(a, x)
       verdict = 'yes' if p >= THRESHOLD and low > 0.5 else 'no'
       missing = PLANNED[arm] - x.size
-      if missing <= 0:
-        status = verdict
+      best = best_case(a, x, missing) if missing > 0 else None
+      if best is None:
+        status, fails = verdict, verdict == 'no'
+      elif best < THRESHOLD:
+        status, fails = (f'no, decided (at best {best:.2f}, if the {missing} missing run'
+                         f'{"s" if missing > 1 else ""} fell below every A run)'), True
       else:
-        best = best_case(a, x, missing)
-        status = (f'no, decided (at best {best:.2f}, if the {missing} missing run'
-                  f'{"s" if missing > 1 else ""} fell below every A run)'
-                  if best < THRESHOLD else f'{verdict} so far')
+        status, fails = f'{verdict} so far', False
       if arm in RULE and layout == 'train':
         met[arm] = status
+        if fails:
+          failing.append(arm)
         figures[arm] = (f'{p:.2f} [{low:.2f}, {high:.2f}] over {x.size} of {PLANNED[arm]} runs' +
-                        (f', at most {best_case(a, x, missing):.2f} whatever the rest return'
-                         if missing > 0 else ''))
+                        (f', at most {best:.2f} whatever the rest return'
+                         if best is not None else ''))
       print(f'| {arm} | {layout} | {x.size} of {PLANNED[arm]} | {p:.2f} | '
             f'[{low:.2f}, {high:.2f}] | {status} |')
   print()
   print(runs_so_far(train))
   print()
-  failing = [arm for arm in RULE if met.get(arm, '').startswith('no') and
-             'so far' not in met[arm]]
   if all(met.get(arm) == 'yes' for arm in RULE):
     print('Verdict: composition credited (the rule holds against every arm).')
   elif failing:
