@@ -79,15 +79,22 @@ def test_library_sweeps_cover_both_training_layouts_and_other_layout_seeds():
   assert sweep.evaluation_overrides('shifted') == {'layout': 'shifted'}
 
 
-def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path, monkeypatch):
-  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'rough_library_flip_aware.py'))
+def _evaluated_settings(spec, sweep_dir, monkeypatch):
+  """Runs the sweep's first run with training stubbed out; its name and the
+  task settings of each final evaluation, in order."""
   name, assignment = sweep.expand(spec)[0]
   calls = []
   monkeypatch.setattr(sweep.loop, 'run_experiment', lambda *args, **kwargs: None)
   monkeypatch.setattr(sweep.rollouts, 'evaluate_checkpoint',
                       lambda path, episodes, seed, task_overrides: calls.append(task_overrides)
                       or {'returns': [0.0]})
-  sweep.run_one(spec, name, assignment, str(tmp_path))
+  sweep.run_one(spec, name, assignment, str(sweep_dir))
+  return name, calls
+
+
+def test_evaluations_get_the_layout_and_the_sweeps_evaluation_overrides(tmp_path, monkeypatch):
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'rough_library_flip_aware.py'))
+  name, calls = _evaluated_settings(spec, tmp_path, monkeypatch)
   assert calls == [dict(fall_ends_episode=False, fall_penalty=0.0, **layout) for layout in (
       {'layout': 'train'}, {'layout': 'shifted'}, {'layout': 'train', 'train_layout_seed': 1},
       {'layout': 'train', 'train_layout_seed': 2})]
@@ -107,13 +114,7 @@ def test_variant_evaluations_get_their_settings_and_their_own_files(tmp_path, mo
       "'no_pits': {'layout': 'random', 'segment_kinds': ('block', 'hurdle')}}"))
   spec = sweep.load_sweep(str(path))
   assert list(sweep.evaluations(spec)) == ['train', 'no_pits', 'wide']  # variants sorted
-  name, assignment = sweep.expand(spec)[0]
-  calls = []
-  monkeypatch.setattr(sweep.loop, 'run_experiment', lambda *args, **kwargs: None)
-  monkeypatch.setattr(sweep.rollouts, 'evaluate_checkpoint',
-                      lambda path, episodes, seed, task_overrides: calls.append(task_overrides)
-                      or {'returns': [0.0]})
-  sweep.run_one(spec, name, assignment, str(tmp_path / 'runs'))
+  name, calls = _evaluated_settings(spec, tmp_path / 'runs', monkeypatch)
   assert calls == [{'pit_penalty': 1.0, 'layout': 'train'},
                    {'pit_penalty': 1.0, 'layout': 'random', 'segment_kinds': ('block', 'hurdle')},
                    {'pit_penalty': 1.0, 'layout': 'random', 'spacing': (6.0, 12.0)}]
