@@ -179,11 +179,21 @@ def expand(sweep):
   return runs
 
 
-def check_requirements(sweep, sweep_path):
+def check_requirements(sweep, sweep_path, runs=None):
   """Raises ConfigError naming the files the sweep's `requires` lists
-  ((path, the sweep file that makes it) pairs) that are not there yet."""
+  ((path, the sweep file that makes it) pairs) that are not there yet.
+  With `runs` (a selection of `expand(...)`), only the files those runs'
+  settings name count: the other runs can start before they exist."""
+  def text(tree):
+    return repr(tree.to_dict() if hasattr(tree, 'to_dict') else tree)
+  settings = [text(sweep.overrides), text(sweep.agent_overrides)]
+  for _, assignment in runs or ():
+    settings += [text(assignment)] + ([text(sweep.arms[assignment['arm']])]
+                                      if 'arm' in assignment else [])
+  def needed(path):
+    return runs is None or any(path in s for s in settings)
   missing = {path: maker for path, maker in sweep.requires
-             if not os.path.isfile(paths.resolve_path(path))}
+             if needed(path) and not os.path.isfile(paths.resolve_path(path))}
   if missing:
     needs = '; '.join(f'{path} (made by {maker})' for path, maker in missing.items())
     raise ConfigError(f'sweep file {sweep_path} needs files not made yet: {needs}')
@@ -251,10 +261,11 @@ def run_status(sweep, run_dir, total_steps):
 def sweep_status(sweep_path, sweep_dir, only=None):
   """{run name: run_status(...)} for the sweep's runs (`only`: as run_sweep's)."""
   sweep = load_sweep(sweep_path)
-  check_requirements(sweep, sweep_path)
+  runs = select(expand(sweep), only)
+  check_requirements(sweep, sweep_path, runs)
   return {name: run_status(sweep, os.path.join(sweep_dir, name),
                            build_config(sweep, assignment).total_steps)
-          for name, assignment in select(expand(sweep), only)}
+          for name, assignment in runs}
 
 
 def format_status(statuses):
@@ -314,8 +325,8 @@ def run_sweep(sweep_path, sweep_dir, ray_address=None, num_cpus=None, only=None)
   """
   import ray  # pylint: disable=g-import-not-at-top  (an optional extra)
   sweep = load_sweep(sweep_path)
-  check_requirements(sweep, sweep_path)
   runs = select(expand(sweep), only)
+  check_requirements(sweep, sweep_path, runs)
   for _, assignment in runs:
     build_config(sweep, assignment)  # every run's config is valid before any starts
   todo = [(n, a) for n, a in runs if not is_finished(os.path.join(sweep_dir, n), sweep)]

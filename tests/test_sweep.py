@@ -51,6 +51,21 @@ def test_every_shipped_sweep_expands_into_valid_configs(name):
     experiment_config.validate(sweep.build_config(spec, assignment))
 
 
+def test_requirements_count_only_for_the_runs_that_name_them(tmp_path):
+  spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'mixed.py'))
+  missing = str(tmp_path / 'not_made.pt')
+  spec.requires = ((missing, 'launch/sweeps/terrain_specialists.py'),)
+  spec.arms['specialists_finetune'].overrides.agent.option_paths = (missing,)
+  runs = sweep.expand(spec)
+  flat = sweep.select(runs, '^arm=td3_scratch-')
+  assert len(flat) == 5
+  sweep.check_requirements(spec, 'mixed.py', flat)  # needs no skill: may start
+  for selection in (sweep.select(runs, 'arm=specialists_finetune-seed=0'), runs, None):
+    with pytest.raises(ConfigError, match=re.escape(f'needs files not made yet: {missing} '
+                                                    '(made by launch/sweeps/terrain_')):
+      sweep.check_requirements(spec, 'mixed.py', selection)
+
+
 def test_grid_expansion_and_configs():
   spec = sweep.load_sweep(os.path.join(ROOT, 'launch', 'sweeps', 'table1.py'))
   runs = sweep.expand(spec)

@@ -1,0 +1,184 @@
+r"""The mixed-course experiment's pre-registered targets, each met, missed
+or not yet known, with its figure.
+
+Each run's score is its mean over its 100 final evaluation episodes
+(evaluation seed 12345); an arm's score is the mean of its run means, with
+a 95% bootstrap interval over its runs. A ratio's interval resamples the
+runs of both arms. A target whose arms lack planned runs is given "so far".
+
+Run folders: docs/runs/mixed/arm=<arm>-seed=<n> (dense reward) and
+docs/runs/mixed_sparse/arm=<arm>-seed=<n> (sparse: the return is the
+features cleared).
+
+    python docs/experiments/mixed_specialists/verdict.py > docs/experiments/mixed_specialists/verdict.md
+"""
+
+import glob
+import json
+import os
+
+import numpy as np
+
+from hier_composer.launch import stats
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))))
+RUNS = os.path.join(ROOT, 'docs', 'runs')
+# Seeds each arm is to have (the experiment's plan).
+PLANNED = {'specialists_finetune': 5, 'specialists_frozen': 3, 'default_library_finetune': 3,
+           'random_choice_specialists': 3, 'runner_warm_td3': 5, 'td3_transfer': 3,
+           'td3_scratch': 5, 'generalist_equal_steps': 3}
+PLANNED_SPARSE = {'specialists_finetune': 3, 'runner_warm_td3': 3, 'td3_scratch': 3}
+A = 'specialists_finetune'
+HELD_OUT = ('shifted', 'train@1', 'train@2', 'wide_spacing', 'tight_spacing', 'no_pits',
+            'hurdles_and_pits')
+# Each specialist's own kind of segment on `mixed`.
+SPECIALIST_KIND = {'hurdles_td3': 'hurdle', 'gaps_td3': 'gap', 'stairs_td3': 'stairs'}
+THRESHOLD = 0.75
+REPS = 2000
+
+
+def evaluations(sweep, arm, layout):
+  """[evaluation summary] of the arm's finished runs on `layout`."""
+  found = []
+  for run in sorted(glob.glob(os.path.join(RUNS, sweep, f'arm={arm}-seed=*'))):
+    path = os.path.join(run, f'eval_{layout}.json')
+    if os.path.exists(path):
+      with open(path) as f:
+        found.append(json.load(f))
+  return found
+
+
+def run_means(sweep, arm, layout, key=None):
+  """The arm's run means on `layout`: of the episodes' returns, or of the
+  summary's `key` (e.g. 'features_cleared_mean')."""
+  return np.array([e[key] if key else np.mean(e['returns'])
+                   for e in evaluations(sweep, arm, layout)])
+
+
+def mean_ci(values):
+  low, high = stats.stratified_bootstrap_ci(values, statistic=np.mean)
+  return f'{np.mean(values):.1f} [{low:.1f}, {high:.1f}]'
+
+
+def ratio_ci(a, x, seed=0):
+  """mean(a) / mean(x) and its 95% bootstrap interval (runs resampled
+  within each arm)."""
+  rng = np.random.RandomState(seed)
+  samples = [np.mean(rng.choice(a, a.size)) / np.mean(rng.choice(x, x.size))
+             for _ in range(REPS)]
+  return float(np.mean(a) / np.mean(x)), tuple(np.quantile(samples, [0.025, 0.975]))
+
+
+def completeness(runs, planned):
+  """'' when every planned run is in, else ' so far (n of m runs)'."""
+  missing = [f'{arm} {n} of {planned[arm]}' for arm, n in runs.items() if n < planned[arm]]
+  return f' so far ({"; ".join(missing)} runs)' if missing else ''
+
+
+def unknown(arms, *values):
+  """The verdict cell of a target whose arms have no runs yet."""
+  lacking = [arm for arm, v in zip(arms, values) if not v.size]
+  return f'not yet known (no runs of {" or ".join(lacking)} yet)'
+
+
+def ratio_target(name, a, x, needed, arms, planned):
+  """A table row: target `name`, ratio mean(a)/mean(x) against `needed`."""
+  if not a.size or not x.size:
+    return f'| {name} | - | {unknown(arms, a, x)} |'
+  ratio, (low, high) = ratio_ci(a, x)
+  met = 'met' if ratio >= needed else 'missed'
+  return (f'| {name} | {ratio:.2f}x [{low:.2f}, {high:.2f}] | {met}'
+          f'{completeness(dict(zip(arms, (a.size, x.size))), planned)} |')
+
+
+def improvement_target(name, a, x, arms, planned):
+  if not a.size or not x.size:
+    return f'| {name} | - | {unknown(arms, a, x)} |'
+  p = stats.probability_of_improvement(a, x)
+  low, high = stats.probability_of_improvement_ci(a, x)
+  met = 'met' if p >= THRESHOLD else 'missed'
+  return (f'| {name} | P = {p:.2f} [{low:.2f}, {high:.2f}] | {met}'
+          f'{completeness(dict(zip(arms, (a.size, x.size))), planned)} |')
+
+
+def specialisation(summaries):
+  """(line, met): each specialist's share of the env steps at each kind of
+  segment, from the option layer's `steps_at/<kind>/<option>_mean`, means
+  over the runs; met if each specialist's share is highest at its own kind."""
+  shares = {}
+  for summary in summaries:
+    for key, value in summary.items():
+      if key.startswith('steps_at/') and key.endswith('_mean'):
+        kind, option = key[len('steps_at/'):-len('_mean')].split('/', 1)
+        shares.setdefault(kind, {}).setdefault(option, []).append(value)
+  per_kind = {}
+  for kind, options in shares.items():
+    steps = {o: np.mean(v) for o, v in options.items()}
+    total = sum(steps.values())
+    if total > 0:
+      per_kind[kind] = {o: s / total for o, s in steps.items()}
+  if not per_kind:
+    return 'no option usage by kind recorded', None
+  parts, met = [], True
+  for option, own in SPECIALIST_KIND.items():
+    by_kind = {kind: s.get(option, 0.0) for kind, s in per_kind.items()}
+    top = max(by_kind, key=by_kind.get)
+    met &= top == own
+    parts.append(f'{option} at {own} {by_kind.get(own, 0.0):.2f}, most at {top} '
+                 f'{by_kind[top]:.2f}')
+  return '; '.join(parts), met
+
+
+def main():
+  print('Per-run mean return over 100 final evaluation episodes (seed 12345) on '
+        '`train`, dense reward; mean of run means with a 95% bootstrap interval:\n')
+  print('| arm | runs | mean [95% CI] | per run |')
+  print('|---|---|---|---|')
+  train = {arm: run_means('mixed', arm, 'train') for arm in PLANNED}
+  for arm, values in train.items():
+    if not values.size:
+      print(f'| {arm} | 0 of {PLANNED[arm]} | - | - |')
+    else:
+      print(f'| {arm} | {values.size} of {PLANNED[arm]} | {mean_ci(values)} | '
+            f'{", ".join(f"{v:.1f}" for v in values)} |')
+  a = train[A]
+  print('\nTargets (pre-registered):\n')
+  print('| target | figure | verdict |')
+  print('|---|---|---|')
+  print(ratio_target(f'{A} >= 1.5x td3_scratch', a, train['td3_scratch'], 1.5,
+                     (A, 'td3_scratch'), PLANNED))
+  warm = [arm for arm in ('runner_warm_td3', 'td3_transfer') if train[arm].size]
+  better = max(warm, key=lambda arm: np.mean(train[arm])) if warm else 'runner_warm_td3'
+  print(ratio_target(f'{A} >= 1.2x the better of runner_warm_td3 / td3_transfer '
+                     f'(so far {better})', a, train[better], 1.2, (A, better), PLANNED))
+  print(ratio_target(f'{A} >= 1.0x generalist_equal_steps', a,
+                     train['generalist_equal_steps'], 1.0, (A, 'generalist_equal_steps'),
+                     PLANNED))
+  for arm in ('random_choice_specialists', 'specialists_frozen'):
+    print(improvement_target(f'{A} beats {arm} with P(A > X) >= 0.75', a, train[arm],
+                             (A, arm), PLANNED))
+  for layout in HELD_OUT:
+    held = run_means('mixed', A, layout)
+    if not held.size:
+      print(f'| {A} on {layout} >= 90% of train | - | not yet known |')
+      continue
+    share = np.mean(held) / np.mean(a)
+    print(f'| {A} on {layout} >= 90% of train | {share:.0%} ({np.mean(held):.1f} of '
+          f'{np.mean(a):.1f}) | {"met" if share >= 0.9 else "missed"}'
+          f'{completeness({A: held.size}, PLANNED)} |')
+  sparse = {arm: run_means('mixed_sparse', arm, 'train', 'features_cleared_mean')
+            for arm in PLANNED_SPARSE}
+  print(ratio_target(f'sparse: {A} >= 3x td3_scratch (features cleared)', sparse[A],
+                     sparse['td3_scratch'], 3.0, (A, 'td3_scratch'), PLANNED_SPARSE))
+  print(ratio_target(f'sparse: {A} above runner_warm_td3 (features cleared)', sparse[A],
+                     sparse['runner_warm_td3'], 1.0 + 1e-12, (A, 'runner_warm_td3'),
+                     PLANNED_SPARSE))
+  line, met = specialisation(evaluations('mixed', A, 'train'))
+  verdict = 'not yet known' if met is None else ('met' if met else 'missed')
+  print(f'| each specialist used most at its own kind of segment | {line} | {verdict}'
+        f'{completeness({A: a.size}, PLANNED) if met is not None else ""} |')
+
+
+if __name__ == '__main__':
+  main()
