@@ -32,8 +32,8 @@ PLANNED_SPARSE = {'specialists_finetune': 3, 'runner_warm_td3': 3, 'td3_scratch'
 A = 'specialists_finetune'
 HELD_OUT = ('shifted', 'train@1', 'train@2', 'wide_spacing', 'tight_spacing', 'no_pits',
             'hurdles_and_pits')
-# Each specialist's own kind of segment on `mixed`.
-SPECIALIST_KIND = {'hurdles_td3': 'hurdle', 'gaps_td3': 'gap', 'stairs_td3': 'stairs'}
+# Each specialist's own kind of feature on `mixed` (hier_composer.tasks.terrain.KINDS).
+SPECIALIST_KIND = {'hurdles_td3': 'hurdle', 'gaps_td3': 'gap', 'stairs_td3': 'step'}
 THRESHOLD = 0.75
 REPS = 2000
 
