@@ -2,6 +2,8 @@
 kind of feature (matplotlib, imported only here, only when a figure is
 drawn)."""
 
+import textwrap
+
 import numpy as np
 
 from hier_composer.launch import stats
@@ -54,7 +56,7 @@ def kind_usage(groups, out, layout='train'):
       shares = np.array([by_kind[k][1][option] for k in kinds])
       ax.bar(kinds, shares, bottom=bottom, color=f'C{index}', label=option)
       bottom += shares
-    ax.set_title(method, fontsize=7)
+    ax.set_title(textwrap.fill(method, 40), fontsize=7)
     ax.tick_params(labelsize=7)
     ax.set_xlabel('feature kind the torso is over or before', fontsize=7)
   axes[0][0].set_ylabel(f'share of env steps there ({layout})', fontsize=7)

@@ -105,7 +105,8 @@ def improvement_target(name, a, x, arms, planned):
 def specialisation(summaries):
   """(line, met): each specialist's share of the env steps at each kind of
   segment, from the option layer's `steps_at/<kind>/<option>_mean`, means
-  over the runs; met if each specialist's share is highest at its own kind."""
+  over the runs; met if each specialist's share is highest at its own kind
+  (the option most used at that kind beside it)."""
   shares = {}
   for summary in summaries:
     for key, value in summary.items():
@@ -125,8 +126,11 @@ def specialisation(summaries):
     by_kind = {kind: s.get(option, 0.0) for kind, s in per_kind.items()}
     top = max(by_kind, key=by_kind.get)
     met &= top == own
+    there = per_kind.get(own, {})
+    leader = max(there, key=there.get) if there else '-'
     parts.append(f'{option} at {own} {by_kind.get(own, 0.0):.2f}, most at {top} '
-                 f'{by_kind[top]:.2f}')
+                 f'{by_kind[top]:.2f} (the most used at {own}: {leader} '
+                 f'{there.get(leader, 0.0):.2f})')
   return '; '.join(parts), met
 
 
