@@ -57,6 +57,8 @@ def run_means(sweep, arm, layout, key=None):
 
 
 def mean_ci(values):
+  if values.size < 2:
+    return f'{np.mean(values):.1f} (one run: no interval)'
   low, high = stats.stratified_bootstrap_ci(values, statistic=np.mean)
   return f'{np.mean(values):.1f} [{low:.1f}, {high:.1f}]'
 
@@ -88,7 +90,9 @@ def ratio_target(name, a, x, needed, arms, planned):
     return f'| {name} | - | {unknown(arms, a, x)} |'
   ratio, (low, high) = ratio_ci(a, x)
   met = 'met' if ratio >= needed else 'missed'
-  return (f'| {name} | {ratio:.2f}x [{low:.2f}, {high:.2f}] | {met}'
+  interval = (f'[{low:.2f}, {high:.2f}]' if min(a.size, x.size) > 1 else
+              '(no interval: one run of an arm)')
+  return (f'| {name} | {ratio:.2f}x {interval} | {met}'
           f'{completeness(dict(zip(arms, (a.size, x.size))), planned)} |')
 
 
