@@ -20,6 +20,7 @@ import os
 import numpy as np
 
 from hier_composer.launch import stats
+from hier_composer.launch.results import tables
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(
     os.path.abspath(__file__)))))
@@ -84,12 +85,13 @@ def unknown(arms, *values):
   return f'not yet known (no runs of {" or ".join(lacking)} yet)'
 
 
-def ratio_target(name, a, x, needed, arms, planned):
-  """A table row: target `name`, ratio mean(a)/mean(x) against `needed`."""
+def ratio_target(name, a, x, needed, arms, planned, strictly=False):
+  """A table row: target `name`, ratio mean(a)/mean(x) at least `needed`
+  (`strictly`: above it)."""
   if not a.size or not x.size:
     return f'| {name} | - | {unknown(arms, a, x)} |'
   ratio, (low, high) = ratio_ci(a, x)
-  met = 'met' if ratio >= needed else 'missed'
+  met = 'met' if ratio > needed or (ratio == needed and not strictly) else 'missed'
   interval = (f'[{low:.2f}, {high:.2f}]' if min(a.size, x.size) > 1 else
               '(no interval: one run of an arm)')
   return (f'| {name} | {ratio:.2f}x {interval} | {met}'
@@ -108,21 +110,12 @@ def improvement_target(name, a, x, arms, planned):
 
 def specialisation(summaries):
   """(line, met): each specialist's share of the env steps at each kind of
-  segment, from the option layer's `steps_at/<kind>/<option>_mean`, means
-  over the runs; met if each specialist's share is highest at its own kind
-  (the option most used at that kind beside it)."""
-  shares = {}
-  for summary in summaries:
-    for key, value in summary.items():
-      if key.startswith('steps_at/') and key.endswith('_mean'):
-        kind, option = key[len('steps_at/'):-len('_mean')].split('/', 1)
-        shares.setdefault(kind, {}).setdefault(option, []).append(value)
-  per_kind = {}
-  for kind, options in shares.items():
-    steps = {o: np.mean(v) for o, v in options.items()}
-    total = sum(steps.values())
-    if total > 0:
-      per_kind[kind] = {o: s / total for o, s in steps.items()}
+  segment (tables.usage_by_kind: the option layer's
+  `steps_at/<kind>/<option>_mean`, means over the runs); met if each
+  specialist's share is highest at its own kind (the option most used at
+  that kind beside it)."""
+  per_kind = ({kind: shares for kind, (_, shares) in tables.usage_by_kind(summaries).items()}
+              if summaries else {})
   if not per_kind:
     return 'no option usage by kind recorded', None
   parts, met = [], True
@@ -180,8 +173,8 @@ def main():
   print(ratio_target(f'sparse: {A} >= 3x td3_scratch (features cleared)', sparse[A],
                      sparse['td3_scratch'], 3.0, (A, 'td3_scratch'), PLANNED_SPARSE))
   print(ratio_target(f'sparse: {A} above runner_warm_td3 (features cleared)', sparse[A],
-                     sparse['runner_warm_td3'], 1.0 + 1e-12, (A, 'runner_warm_td3'),
-                     PLANNED_SPARSE))
+                     sparse['runner_warm_td3'], 1.0, (A, 'runner_warm_td3'),
+                     PLANNED_SPARSE, strictly=True))
   line, met = specialisation(evaluations('mixed', A, 'train'))
   verdict = 'not yet known' if met is None else ('met' if met else 'missed')
   print(f'| each specialist used most at its own kind of segment | {line} | {verdict}'
