@@ -109,26 +109,29 @@ def improvement_target(name, a, x, arms, planned):
 
 
 def specialisation(summaries):
-  """(line, met): each specialist's share of the env steps at each kind of
-  segment (tables.usage_by_kind: the option layer's
-  `steps_at/<kind>/<option>_mean`, means over the runs); met if each
-  specialist's share is highest at its own kind (the option most used at
-  that kind beside it)."""
+  """(peak_line, peaks, lead_line, leads): each specialist's share of the env steps at each
+  kind of segment (tables.usage_by_kind: the option layer's
+  `steps_at/<kind>/<option>_mean`, means over the runs). The target reads
+  two ways, both reported: `peaks`, each specialist's share is highest at
+  its own kind; `leads`, at its own kind each specialist is the option used
+  most. None where no usage is recorded."""
   per_kind = ({kind: shares for kind, (_, shares) in tables.usage_by_kind(summaries).items()}
               if summaries else {})
   if not per_kind:
-    return 'no option usage by kind recorded', None
-  parts, met = [], True
+    return ('no option usage by kind recorded', None) * 2
+  peak_parts, lead_parts, peaks, leads = [], [], True, True
   for option, own in SPECIALIST_KIND.items():
     by_kind = {kind: s.get(option, 0.0) for kind, s in per_kind.items()}
     top = max(by_kind, key=by_kind.get)
-    met &= top == own
     there = per_kind.get(own, {})
     leader = max(there, key=there.get) if there else '-'
-    parts.append(f'{option} at {own} {by_kind.get(own, 0.0):.2f}, most at {top} '
-                 f'{by_kind[top]:.2f} (the most used at {own}: {leader} '
-                 f'{there.get(leader, 0.0):.2f})')
-  return '; '.join(parts), met
+    peaks &= top == own
+    leads &= leader == option
+    peak_parts.append(f'{option} {by_kind.get(own, 0.0):.2f} at {own}, its most at {top} '
+                      f'{by_kind[top]:.2f}')
+    lead_parts.append(f'at {own} {leader} {there.get(leader, 0.0):.3f}'
+                      + ('' if leader == option else f' ({option} {there.get(option, 0.0):.3f})'))
+  return '; '.join(peak_parts), peaks, '; '.join(lead_parts), leads
 
 
 def main():
@@ -175,11 +178,14 @@ def main():
   print(ratio_target(f'sparse: {A} above runner_warm_td3 (features cleared)', sparse[A],
                      sparse['runner_warm_td3'], 1.0, (A, 'runner_warm_td3'),
                      PLANNED_SPARSE, strictly=True))
-  line, met = specialisation(evaluations('mixed', A, 'train'))
-  verdict = 'not yet known' if met is None else ('met' if met else 'missed')
-  print(f'| each specialist used most at its own kind of segment | {line} | {verdict}'
-        f'{completeness({A: a.size}, PLANNED) if met is not None else ""} |')
-
+  peak_line, peaks, lead_line, leads = specialisation(evaluations('mixed', A, 'train'))
+  done = completeness({A: a.size}, PLANNED) if peaks is not None else ''
+  for target, line, met in (
+      ('each specialist used most at its own kind of segment (its share highest there)',
+       peak_line, peaks),
+      ('each specialist the option used most at its own kind of segment', lead_line, leads)):
+    verdict = 'not yet known' if met is None else ('met' if met else 'missed')
+    print(f'| {target} | {line} | {verdict}{done} |')
 
 if __name__ == '__main__':
   main()
