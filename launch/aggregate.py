@@ -28,6 +28,8 @@ meta-controller method, against METHOD learning from scratch.
 A method is an agent, its variant (fine-tuned or interruptible options,
 see method_name) and the layout it was trained on; the evaluation layouts are the run's
 eval_<layout>.json files. Several --dir flags pool their runs into one table.
+With --by_arm, the runs of a sweep with named arms are grouped and named by
+their arm instead (arms that differ only in their length stay apart).
 """
 
 import argparse
@@ -67,6 +69,8 @@ def main():
   parser.add_argument('--fractions_of_best', default='0.5,0.9',
                       help='comma-separated fractions of the best final return for the '
                       'adaptation table')
+  parser.add_argument('--by_arm', action='store_true',
+                      help='group and name the runs of sweeps with named arms by arm')
   parser.add_argument('--ablation_reference',
                       help='add the ablation table: every method trained on the same '
                       'layout against this one, e.g. "dqn_meta[rough] (trained on train)"')
@@ -107,7 +111,7 @@ def main():
       parser.exit(2, f'error: --{flag}={text!r}: expected comma-separated numbers\n')
   count = args.count_pretraining
   try:
-    groups = collect(args.dir)
+    groups = collect(args.dir, args.by_arm)
     steps = steps_table(groups, numbers['thresholds'], count)
   except ValueError as e:
     parser.exit(2, f'error: {e}\n')

@@ -458,6 +458,24 @@ def test_a_method_is_described_by_data_and_named_from_it(tmp_path):
     methods.find([uniform], 'x', 'reference')
 
 
+def test_by_arm_keeps_arms_apart_that_no_switch_names(tmp_path):
+  # Two arms of one agent and config, one trained longer: by method they
+  # pool into one row; by arm they are two, named by their arms.
+  for arm, returns in (('scratch', [1.0, 2.0]), ('equal_steps', [5.0, 7.0])):
+    _fake_run(tmp_path / 's', f'arm={arm}-seed=0', 'ddpg', 'train', {'train': returns},
+              agent_config={'twin_critics': True})
+    spec = tmp_path / 's' / f'arm={arm}-seed=0' / 'run.json'
+    spec.write_text(json.dumps(dict(json.loads(spec.read_text()), arm=arm)))
+  assert [m for m, _ in methods.collect(tmp_path / 's')] == ['ddpg+td3 (trained on train)']
+  by_arm = methods.collect(tmp_path / 's', by_arm=True)
+  assert sorted(m for m, _ in by_arm) == ['equal_steps (trained on train)',
+                                          'scratch (trained on train)']
+  (longer,) = [m for m, _ in by_arm if m.startswith('equal_steps')]
+  assert (longer.agent, longer.variant, longer.layout) == ('ddpg', '+td3', 'train')
+  _, rows = tables.table(by_arm)
+  assert rows[('equal_steps (trained on train)', 'train')]['return_mean'] == 6.0
+
+
 def test_option_usage_by_feature_kind_is_each_options_share_there(tmp_path):
   for name, (hurdle_a, hurdle_b, gap_a) in {'m0': (30, 10, 5), 'm1': (10, 30, 15)}.items():
     _fake_run(tmp_path, name, 'dqn_meta', 'train', {'train': [1.0]})

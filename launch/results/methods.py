@@ -21,15 +21,18 @@ class Method(str):
   """A method's name, e.g. 'dqn_meta[rough]+finetune (trained on train)',
   carrying what it is made of: `agent`, `library` ('' for the report's),
   `variant` (its switches, '+finetune(lr=0.0003)+td3', ...) and `layout`
-  (the layout it was trained on; '' where the sweep has none)."""
+  (the layout it was trained on; '' where the sweep has none). `name`, where
+  given (a sweep's arm), is printed in place of the agent, library and
+  variant: arms that differ in what no switch names (their length) keep
+  rows of their own."""
 
   agent: str
   library: str
   variant: str
   layout: str
 
-  def __new__(cls, agent, library='', variant='', layout=''):
-    name = agent + (f'[{library}]' if library else '') + variant
+  def __new__(cls, agent, library='', variant='', layout='', name=''):
+    name = name or agent + (f'[{library}]' if library else '') + variant
     self = super().__new__(cls, f'{name} (trained on {layout})' if layout else name)
     self.agent, self.library, self.variant, self.layout = agent, library, variant, layout
     return self
@@ -114,13 +117,16 @@ def runs_by_method(groups):
   return {method: sorted(run_dirs) for method, run_dirs in by_method.items()}
 
 
-def method_name(run_dir, spec):
+def method_name(run_dir, spec, by_arm=False):
   """E.g. 'dqn_meta+finetune (trained on train)': the agent, the options'
   library when it is not the report's ('dqn_meta[rough]'), then each switch
   that makes a variant: fine-tuned options (with their settings that are not
   the defaults, '+finetune(lr=0.0003)'), a residual learner over frozen
   options (likewise, '+residual(scale=0.25)'), interruptible options, TD3's switches
-  on DDPG, a warm start from another run's networks (transfer), a fall ending the training episode, a cost per flip, harvested start states."""
+  on DDPG, a warm start from another run's networks (transfer), a fall
+  ending the training episode, a cost per flip, harvested start states.
+  `by_arm`: a run of a sweep with named arms is called by its arm
+  ('td3_scratch (trained on train)')."""
   config = run_config(run_dir)
   agent, task = config['agent'], config.get('task', {})
   variant = ''
@@ -143,18 +149,20 @@ def method_name(run_dir, spec):
     variant += f"+flip_cost({task['flip_penalty']:g})"
   if task.get('start_state_probability'):
     variant += '+start_states'
-  return Method(spec['agent'], library, variant, spec['layout'] or '')
+  arm = spec.get('arm', '') if by_arm else ''
+  return Method(spec['agent'], library, variant, spec['layout'] or '', arm)
 
 
-def collect(sweep_dirs):
+def collect(sweep_dirs, by_arm=False):
   """{(method, eval layout): [run summaries]} from the finished runs of
-  sweep folders."""
+  sweep folders; `by_arm`: runs of sweeps with named arms grouped by arm
+  (see method_name)."""
   if isinstance(sweep_dirs, (str, os.PathLike)):
     sweep_dirs = [sweep_dirs]
   groups = collections.defaultdict(list)
   runs = sorted((run for d in sweep_dirs for run in finished_runs(d)), key=lambda r: r[0])
   for run_dir, spec in runs:
-    method = method_name(run_dir, spec)
+    method = method_name(run_dir, spec, by_arm)
     for path in sorted(glob.glob(os.path.join(run_dir, 'eval_*.json'))):
       layout = os.path.basename(path)[len('eval_'):-len('.json')]
       groups[(method, layout)].append(dict(evaluation(path), run=run_dir))
