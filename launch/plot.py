@@ -55,6 +55,11 @@ def group_curve(run_dirs, train=False, points=100):
 LEGEND_INSIDE_AT_MOST = 4
 
 
+def seeds_label(label, seeds):
+  """A group's legend entry: its label and how many seeds it averages."""
+  return f'{label} ({seeds} seed{"" if seeds == 1 else "s"})'
+
+
 def add_curve(ax, index, grid, mean, band, label):
   """Group `index`'s mean and, if `band` is (low, high), its band in the
   same colour (left to itself the band would take the next colour of the
@@ -85,7 +90,7 @@ def plot(groups, out, train=False, title=None):
   for index, (label, run_dirs) in enumerate(groups.items()):
     grid, mean, low, high = group_curve(run_dirs, train)
     add_curve(ax, index, grid, mean, (low, high) if len(run_dirs) > 1 else None,
-              f'{label} ({len(run_dirs)} seeds)')
+              seeds_label(label, len(run_dirs)))
   ax.set_xlabel('environment steps')
   ax.set_ylabel('training episode return' if train else 'evaluation return')
   if title:

@@ -58,3 +58,8 @@ def test_bands_take_their_lines_colour_and_many_groups_put_the_legend_beside(tmp
     plot.plot(groups, str(tmp_path / f'{count}.png'))
   inside, beside = (Image.open(tmp_path / f'{c}.png').size[0] for c in (2, 6))
   assert beside > inside + 100   # the legend widened the picture instead of hiding curves
+
+
+def test_a_legend_entry_counts_its_seeds():
+  assert plot.seeds_label('td3_scratch', 1) == 'td3_scratch (1 seed)'
+  assert plot.seeds_label('td3_scratch', 3) == 'td3_scratch (3 seeds)'

@@ -25,7 +25,8 @@ def curves(groups, out, count_pretraining=False):
     grid, values = plot.interpolate_seeds(list(runs.values()))
     band = np.array([stats.stratified_bootstrap_ci(values[:, i], np.mean, reps=500)
                      for i in range(values.shape[1])])
-    plot.add_curve(ax, index, grid, values.mean(0), band.T, f'{method} ({len(run_dirs)} seeds)')
+    plot.add_curve(ax, index, grid, values.mean(0), band.T,
+                   plot.seeds_label(method, len(run_dirs)))
   ax.set_xlabel('environment steps, pre-training included' if count_pretraining else
                 'environment steps (the meta-controller\'s low-level steps; '
                 'primitives\' pre-training not included)', fontsize=7)
