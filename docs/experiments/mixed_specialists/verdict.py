@@ -109,8 +109,8 @@ def improvement_target(name, a, x, arms, planned):
 
 
 def specialisation(summaries):
-  """(peak_line, peaks, lead_line, leads): each specialist's share of the env steps at each
-  kind of segment (tables.usage_by_kind: the option layer's
+  """(peak_line, peaks, lead_line, leads): each specialist's share of the
+  env steps at each kind of segment (tables.usage_by_kind: the option layer's
   `steps_at/<kind>/<option>_mean`, means over the runs). The target reads
   two ways, both reported: `peaks`, each specialist's share is highest at
   its own kind; `leads`, at its own kind each specialist is the option used
@@ -186,6 +186,7 @@ def main():
       ('each specialist the option used most at its own kind of segment', lead_line, leads)):
     verdict = 'not yet known' if met is None else ('met' if met else 'missed')
     print(f'| {target} | {line} | {verdict}{done} |')
+
 
 if __name__ == '__main__':
   main()
