@@ -57,11 +57,21 @@ def run_means(sweep, arm, layout, key=None):
                    for e in evaluations(sweep, arm, layout)])
 
 
+NO_INTERVAL = '(no interval: one run of an arm)'
+
+
+def interval(bounds, digits, *arms):
+  """'[low, high]' of `bounds()`, or NO_INTERVAL where an arm has one run
+  (a bootstrap over one run is no interval)."""
+  if min(arm.size for arm in arms) < 2:
+    return NO_INTERVAL
+  low, high = bounds()
+  return f'[{low:.{digits}f}, {high:.{digits}f}]'
+
+
 def mean_ci(values):
-  if values.size < 2:
-    return f'{np.mean(values):.1f} (one run: no interval)'
-  low, high = stats.stratified_bootstrap_ci(values, statistic=np.mean)
-  return f'{np.mean(values):.1f} [{low:.1f}, {high:.1f}]'
+  ci = interval(lambda: stats.stratified_bootstrap_ci(values, statistic=np.mean), 1, values)
+  return f'{np.mean(values):.1f} {ci}'
 
 
 def ratio_ci(a, x, seed=0):
@@ -90,11 +100,9 @@ def ratio_target(name, a, x, needed, arms, planned, strictly=False):
   (`strictly`: above it)."""
   if not a.size or not x.size:
     return f'| {name} | - | {unknown(arms, a, x)} |'
-  ratio, (low, high) = ratio_ci(a, x)
+  ratio, bounds = ratio_ci(a, x)
   met = 'met' if ratio > needed or (ratio == needed and not strictly) else 'missed'
-  interval = (f'[{low:.2f}, {high:.2f}]' if min(a.size, x.size) > 1 else
-              '(no interval: one run of an arm)')
-  return (f'| {name} | {ratio:.2f}x {interval} | {met}'
+  return (f'| {name} | {ratio:.2f}x {interval(lambda: bounds, 2, a, x)} | {met}'
           f'{completeness(dict(zip(arms, (a.size, x.size))), planned)} |')
 
 
@@ -102,9 +110,9 @@ def improvement_target(name, a, x, arms, planned):
   if not a.size or not x.size:
     return f'| {name} | - | {unknown(arms, a, x)} |'
   p = stats.probability_of_improvement(a, x)
-  low, high = stats.probability_of_improvement_ci(a, x)
+  ci = interval(lambda: stats.probability_of_improvement_ci(a, x), 2, a, x)
   met = 'met' if p >= THRESHOLD else 'missed'
-  return (f'| {name} | P = {p:.2f} [{low:.2f}, {high:.2f}] | {met}'
+  return (f'| {name} | P = {p:.2f} {ci} | {met}'
           f'{completeness(dict(zip(arms, (a.size, x.size))), planned)} |')
 
 
