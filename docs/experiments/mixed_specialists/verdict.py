@@ -142,6 +142,16 @@ def specialisation(summaries):
   return '; '.join(peak_parts), peaks, '; '.join(lead_parts), leads
 
 
+def outcome(rows):
+  """One line counting the target rows met, missed and not yet known."""
+  counts = {'met': 0, 'missed': 0, 'not yet known': 0}
+  for row in rows:
+    verdict = row.rstrip(' |').rsplit(' | ', 1)[1]
+    counts[next(v for v in counts if verdict.startswith(v))] += 1
+  return ('Targets so far: ' + ', '.join(f'{n} {v}' for v, n in counts.items())
+          + f' (of {len(rows)}; "so far" where an arm lacks planned runs).')
+
+
 def main():
   print('Per-run mean return over 100 final evaluation episodes (seed 12345) on '
         '`train`, dense reward; mean of run means with a 95% bootstrap interval:\n')
@@ -155,37 +165,35 @@ def main():
       print(f'| {arm} | {values.size} of {PLANNED[arm]} | {mean_ci(values)} | '
             f'{", ".join(f"{v:.1f}" for v in values)} |')
   a = train[A]
-  print('\nTargets (pre-registered):\n')
-  print('| target | figure | verdict |')
-  print('|---|---|---|')
-  print(ratio_target(f'{A} >= 1.5x td3_scratch', a, train['td3_scratch'], 1.5,
-                     (A, 'td3_scratch'), PLANNED))
+  rows = [ratio_target(f'{A} >= 1.5x td3_scratch', a, train['td3_scratch'], 1.5,
+                       (A, 'td3_scratch'), PLANNED)]
   warm = [arm for arm in ('runner_warm_td3', 'td3_transfer') if train[arm].size]
   better = max(warm, key=lambda arm: np.mean(train[arm])) if warm else 'runner_warm_td3'
-  print(ratio_target(f'{A} >= 1.2x the better of runner_warm_td3 / td3_transfer '
-                     f'(so far {better})', a, train[better], 1.2, (A, better), PLANNED))
-  print(ratio_target(f'{A} >= 1.0x generalist_equal_steps', a,
-                     train['generalist_equal_steps'], 1.0, (A, 'generalist_equal_steps'),
-                     PLANNED))
+  rows.append(ratio_target(f'{A} >= 1.2x the better of runner_warm_td3 / td3_transfer '
+                           f'(so far {better})', a, train[better], 1.2, (A, better),
+                           PLANNED))
+  rows.append(ratio_target(f'{A} >= 1.0x generalist_equal_steps', a,
+                           train['generalist_equal_steps'], 1.0,
+                           (A, 'generalist_equal_steps'), PLANNED))
   for arm in ('random_choice_specialists', 'specialists_frozen'):
-    print(improvement_target(f'{A} beats {arm} with P(A > X) >= 0.75', a, train[arm],
-                             (A, arm), PLANNED))
+    rows.append(improvement_target(f'{A} beats {arm} with P(A > X) >= 0.75', a,
+                                   train[arm], (A, arm), PLANNED))
   for layout in HELD_OUT:
     held = run_means('mixed', A, layout)
     if not held.size:
-      print(f'| {A} on {layout} >= 90% of train | - | not yet known |')
+      rows.append(f'| {A} on {layout} >= 90% of train | - | not yet known |')
       continue
     share = np.mean(held) / np.mean(a)
-    print(f'| {A} on {layout} >= 90% of train | {share:.0%} ({np.mean(held):.1f} of '
-          f'{np.mean(a):.1f}) | {"met" if share >= 0.9 else "missed"}'
-          f'{completeness({A: held.size}, PLANNED)} |')
+    rows.append(f'| {A} on {layout} >= 90% of train | {share:.0%} ({np.mean(held):.1f} of '
+                f'{np.mean(a):.1f}) | {"met" if share >= 0.9 else "missed"}'
+                f'{completeness({A: held.size}, PLANNED)} |')
   sparse = {arm: run_means('mixed_sparse', arm, 'train', 'features_cleared_mean')
             for arm in PLANNED_SPARSE}
-  print(ratio_target(f'sparse: {A} >= 3x td3_scratch (features cleared)', sparse[A],
-                     sparse['td3_scratch'], 3.0, (A, 'td3_scratch'), PLANNED_SPARSE))
-  print(ratio_target(f'sparse: {A} above runner_warm_td3 (features cleared)', sparse[A],
-                     sparse['runner_warm_td3'], 1.0, (A, 'runner_warm_td3'),
-                     PLANNED_SPARSE, strictly=True))
+  rows.append(ratio_target(f'sparse: {A} >= 3x td3_scratch (features cleared)', sparse[A],
+                           sparse['td3_scratch'], 3.0, (A, 'td3_scratch'), PLANNED_SPARSE))
+  rows.append(ratio_target(f'sparse: {A} above runner_warm_td3 (features cleared)',
+                           sparse[A], sparse['runner_warm_td3'], 1.0,
+                           (A, 'runner_warm_td3'), PLANNED_SPARSE, strictly=True))
   peak_line, peaks, lead_line, leads = specialisation(evaluations('mixed', A, 'train'))
   done = completeness({A: a.size}, PLANNED) if peaks is not None else ''
   for target, line, met in (
@@ -193,7 +201,13 @@ def main():
        peak_line, peaks),
       ('each specialist the option used most at its own kind of segment', lead_line, leads)):
     verdict = 'not yet known' if met is None else ('met' if met else 'missed')
-    print(f'| {target} | {line} | {verdict}{done} |')
+    rows.append(f'| {target} | {line} | {verdict}{done} |')
+
+  print('\nTargets (pre-registered):\n')
+  print('| target | figure | verdict |')
+  print('|---|---|---|')
+  print('\n'.join(rows))
+  print(f'\n{outcome(rows)}')
 
 
 if __name__ == '__main__':
