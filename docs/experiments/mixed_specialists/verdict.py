@@ -167,10 +167,13 @@ def main():
   a = train[A]
   rows = [ratio_target(f'{A} >= 1.5x td3_scratch', a, train['td3_scratch'], 1.5,
                        (A, 'td3_scratch'), PLANNED)]
-  warm = [arm for arm in ('runner_warm_td3', 'td3_transfer') if train[arm].size]
+  flat = ('runner_warm_td3', 'td3_transfer')
+  warm = [arm for arm in flat if train[arm].size]
   better = max(warm, key=lambda arm: np.mean(train[arm])) if warm else 'runner_warm_td3'
+  # Which arm is the better one is itself "so far" until both have their runs.
+  so_far = 'so far ' if completeness({arm: train[arm].size for arm in flat}, PLANNED) else ''
   rows.append(ratio_target(f'{A} >= 1.2x the better of runner_warm_td3 / td3_transfer '
-                           f'(so far {better})', a, train[better], 1.2, (A, better),
+                           f'({so_far}{better})', a, train[better], 1.2, (A, better),
                            PLANNED))
   rows.append(ratio_target(f'{A} >= 1.0x generalist_equal_steps', a,
                            train['generalist_equal_steps'], 1.0,
