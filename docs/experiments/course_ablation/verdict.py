@@ -9,8 +9,9 @@ against the TD3 baseline, and, where the library-seed runs exist, the
 spread of A across pre-training seeds of the library beside the spread
 across meta-controller seeds of one library.
 
-Run folders: docs/runs/course_ablation/arm=<arm>-seed=<n> (the new arms and
-the library seeds), docs/runs/rough_library_long_run/arm=finetune-seed=<n>
+Run folders: docs/runs/course_ablation/arm=<arm>-seed=<n> (the new arms),
+docs/runs/course_ablation_libraries/arm=hierarchy_library<k>-seed=<n> (the
+library seeds), docs/runs/rough_library_long_run/arm=finetune-seed=<n>
 (A on the shipped library), docs/runs/baseline_td3/seed=<n>-layout=train.
 
     python docs/experiments/course_ablation/verdict.py > docs/experiments/course_ablation/verdict.md
@@ -42,8 +43,8 @@ RULE = ('runner_only_finetune', 'runner_copies_finetune', 'runner_warm_td3',
 PLANNED = {'hierarchy_finetune': 5, 'runner_only_finetune': 5, 'runner_copies_finetune': 3,
            'runner_warm_td3': 5, 'random_choice_finetune': 5, 'TD3 baseline': 5}
 LIBRARY_SEEDS = {  # the library pre-trained again with another seed
-    'library seed 1': 'course_ablation/arm=hierarchy_library1-seed=*',
-    'library seed 2': 'course_ablation/arm=hierarchy_library2-seed=*',
+    'library seed 1': 'course_ablation_libraries/arm=hierarchy_library1-seed=*',
+    'library seed 2': 'course_ablation_libraries/arm=hierarchy_library2-seed=*',
 }
 THRESHOLD = 0.75
 
